@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(think2sing VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(THINK2SING_TESTS "Build the tests" ON)
+option(THINK2SING_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+
+# ---- dependencies (all from Debian packages, see scripts/setup.sh) ----
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Torch REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+
+# ---- the library: one folder per pipeline stage under src/ ----
+# Sources that need libtorch live in folders listed in T2S_TORCH_STAGES and are
+# built into a separate library so that the rest compiles fast.
+set(T2S_STAGES core io lyrics subtitles motion audio)
+set(T2S_TORCH_STAGES runtime)
+# Development aid: leave stages out of a build (e.g. one being rewritten): -DT2S_EXCLUDE_STAGES=audio
+set(T2S_EXCLUDE_STAGES "" CACHE STRING "Stages (src/ and tests/ folders) to leave out of this build")
+list(REMOVE_ITEM T2S_STAGES ${T2S_EXCLUDE_STAGES})
+
+set(T2S_SOURCES)
+foreach(stage ${T2S_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
+  list(APPEND T2S_SOURCES ${stage_sources})
+endforeach()
+
+add_library(think2sing_lib STATIC ${T2S_SOURCES})
+target_include_directories(think2sing_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_definitions(think2sing_lib PUBLIC
+  THINK2SING_VERSION="${PROJECT_VERSION}"
+  THINK2SING_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(think2sing_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
+  PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F)
+
+set(T2S_TORCH_SOURCES)
+foreach(stage ${T2S_TORCH_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
+  list(APPEND T2S_TORCH_SOURCES ${stage_sources})
+endforeach()
+add_library(think2sing_torch STATIC ${T2S_TORCH_SOURCES})
+target_link_libraries(think2sing_torch PUBLIC think2sing_lib ${TORCH_LIBRARIES})
+
+# ---- the one program ----
+file(GLOB T2S_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+list(REMOVE_ITEM T2S_CLI_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
+add_library(think2sing_cli STATIC ${T2S_CLI_SOURCES})
+target_link_libraries(think2sing_cli PUBLIC think2sing_torch CLI11::CLI11)
+add_executable(think2sing ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
+target_link_libraries(think2sing PRIVATE think2sing_cli)
+
+if(THINK2SING_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+# think2sing — the two commands a user needs are `make demo` and `make test`.
+# Everything else here is a building block of those two.
+
+BUILD    ?= build
+JOBS     ?= $(shell nproc)
+BIN      := $(BUILD)/bin/think2sing
+DEMO_OUT ?= demo-out
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: setup configure build test demo clean
+
+setup:
+	bash scripts/setup.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+configure: $(BUILD)/CMakeCache.txt
+
+build: setup configure
+	cmake --build $(BUILD) -j $(JOBS)
+	bash scripts/setup.sh --check-blas $(BIN)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+# Runs the furthest stage of the pipeline that exists on the bundled song.
+demo: build
+	bash scripts/demo.sh $(BIN) $(DEMO_OUT)
+
+clean:
+	rm -rf $(BUILD)

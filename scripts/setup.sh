@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Installs every Debian package think2sing needs to build, test and run.
+# Idempotent: packages already present are not reinstalled and `apt-get update`
+# runs at most once per invocation (and not at all when nothing is missing).
+# Works as root; uses sudo otherwise.
+#
+#   scripts/setup.sh            install build + test + run dependencies
+#   scripts/setup.sh --check-blas BINARY
+#                               fail loudly unless BINARY resolves BLAS to OpenBLAS
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # deep learning (CPU); OpenBLAS with OpenMP threads instead of reference BLAS
+  libtorch-dev libopenblas0-openmp libgloo-dev
+  # audio
+  libsndfile1-dev libsamplerate0-dev libaubio-dev libfftw3-dev
+  # video
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libx264-dev
+  # storage, HTTP, JSON, CLI, formatting, linear algebra, compression
+  libsqlite3-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libeigen3-dev zlib1g-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-scipy ffmpeg
+  # singing voice for the synthetic corpus and the test songs
+  festival festvox-kallpc16k
+)
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+check_blas() {
+  local bin="$1"
+  if [ ! -x "$bin" ]; then
+    echo "setup: error: '$bin' does not exist; build first" >&2
+    exit 1
+  fi
+  # Resolve every BLAS library the binary loads (through the alternatives symlinks).
+  local blas resolved=""
+  blas=$(ldd "$bin" | awk '/libblas|openblas/ {print $3}')
+  for lib in $blas; do resolved+="$(readlink -f "$lib") "; done
+  if ! grep -q openblas <<<"$resolved" || grep -qE '/blas/libblas' <<<"$resolved"; then
+    echo "setup: error: '$bin' does not resolve BLAS to OpenBLAS:" >&2
+    echo "  ${resolved:-(no BLAS library linked)}" >&2
+    echo "setup: install libopenblas0-openmp and select it:" >&2
+    echo "  update-alternatives --set libblas.so.3-x86_64-linux-gnu /usr/lib/x86_64-linux-gnu/openblas-openmp/libblas.so.3" >&2
+    exit 1
+  fi
+  echo "setup: BLAS ok: $resolved" >&2
+}
+
+if [ "${1:-}" = "--check-blas" ]; then
+  check_blas "${2:?usage: setup.sh --check-blas BINARY}"
+  exit 0
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "setup: installing ${#missing[@]} packages: ${missing[*]}" >&2
+  as_root apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+else
+  echo "setup: all ${#PACKAGES[@]} packages present" >&2
+fi
+
+# Prefer OpenBLAS (OpenMP) over the reference BLAS that libtorch's dependencies may pull in.
+openblas=/usr/lib/x86_64-linux-gnu/openblas-openmp/libblas.so.3
+if [ -e "$openblas" ]; then
+  current=$(update-alternatives --query libblas.so.3-x86_64-linux-gnu 2>/dev/null | awk '/^Value:/{print $2}')
+  if [ "$current" != "$openblas" ]; then
+    as_root update-alternatives --set libblas.so.3-x86_64-linux-gnu "$openblas" >/dev/null
+  fi
+  lapack=/usr/lib/x86_64-linux-gnu/openblas-openmp/liblapack.so.3
+  if [ -e "$lapack" ]; then
+    current=$(update-alternatives --query liblapack.so.3-x86_64-linux-gnu 2>/dev/null | awk '/^Value:/{print $2}')
+    if [ "$current" != "$lapack" ]; then
+      as_root update-alternatives --set liblapack.so.3-x86_64-linux-gnu "$lapack" >/dev/null
+    fi
+  fi
+fi

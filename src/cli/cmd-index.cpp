@@ -1,0 +1,23 @@
+// think2sing index build: the AGRA retrieval index (SQLite FTS5 + acoustic levels).
+#include "commands.h"
+#include "options.h"
+
+namespace t2s::cli {
+namespace {
+struct IndexOptions {
+  std::string data;
+  std::string output;
+};
+}  // namespace
+
+void add_index_command(CLI::App& root, CommandRegistry& registry) {
+  auto o = std::make_shared<IndexOptions>();
+  auto* cmd = root.add_subcommand("index", "AGRA retrieval index over annotated lines");
+  cmd->require_subcommand(1);
+  auto* build = cmd->add_subcommand("build", "Build the retrieval index from a dataset");
+  build->add_option("data", o->data, "Dataset directory")->required()->check(CLI::ExistingDirectory);
+  add_output_option(build, &o->output, "index file (default: DATA/index.sqlite)", false);
+  registry.add(build, [o] { not_built("index build"); });
+}
+
+}  // namespace t2s::cli

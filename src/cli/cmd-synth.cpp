@@ -1,0 +1,25 @@
+// think2sing synth: the Festival-sung synthetic corpus with ground-truth motion.
+#include "commands.h"
+#include "options.h"
+
+namespace t2s::cli {
+namespace {
+struct SynthOptions {
+  int songs = 12;
+  int singers = 8;
+  std::uint64_t seed = 0;
+  std::string output;
+};
+}  // namespace
+
+void add_synth_command(CLI::App& root, CommandRegistry& registry) {
+  auto o = std::make_shared<SynthOptions>();
+  auto* cmd = root.add_subcommand("synth", "Generate a synthetic sung corpus: scores, Festival vocals, mixes, performer motion");
+  cmd->add_option("--songs", o->songs, "Number of songs")->check(CLI::Range(1, 100000));
+  cmd->add_option("--singers", o->singers, "Number of distinct synthetic singers")->check(CLI::Range(1, 1000));
+  add_seed_option(cmd, &o->seed);
+  add_output_option(cmd, &o->output, "corpus directory");
+  registry.add(cmd, [o] { not_built("synth"); });
+}
+
+}  // namespace t2s::cli

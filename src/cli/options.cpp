@@ -1,0 +1,79 @@
+#include "options.h"
+
+namespace t2s::cli {
+
+UiSettings& ui_settings() {
+  static UiSettings settings;
+  return settings;
+}
+
+CLI::Option* add_output_option(CLI::App* app, std::string* value, const std::string& what, bool required) {
+  auto* opt = app->add_option("-o,--output", *value, "Output " + what);
+  if (required) opt->required();
+  return opt;
+}
+
+CLI::Option* add_audio_input(CLI::App* app, std::string* value) {
+  return app->add_option("audio", *value, "Singing recording (wav, flac, ogg, mp3; any rate and channel count)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
+
+CLI::Option* add_motion_input(CLI::App* app, std::string* value) {
+  return app->add_option("motion", *value, "Motion file (.npz, FLAME layout; see docs/FORMATS.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
+
+CLI::Option* add_lyrics_option(CLI::App* app, std::string* value) {
+  return app->add_option("--lyrics", *value, "Lyrics: timed LRC/SRT (trusted) or plain text (aligned automatically)")
+      ->check(CLI::ExistingFile);
+}
+
+CLI::Option* add_model_option(CLI::App* app, std::string* value) {
+  return app->add_option("--model", *value, "Model checkpoint; empty = the embedded default model in models/")
+      ->envname("THINK2SING_MODEL");
+}
+
+CLI::Option* add_index_option(CLI::App* app, std::string* value) {
+  return app->add_option("--index", *value, "AGRA retrieval index (index.sqlite); empty = the model's own index")
+      ->envname("THINK2SING_INDEX");
+}
+
+CLI::Option* add_head_option(CLI::App* app, std::string* value) {
+  return app->add_option("--head", *value, "Head model: t2s-head-v1 (built in) or flame:PATH.npz")
+      ->envname("THINK2SING_HEAD");
+}
+
+CLI::Option* add_seed_option(CLI::App* app, std::uint64_t* value) {
+  return app->add_option("--seed", *value, "Random seed; the same inputs and seed give the same output");
+}
+
+CLI::Option* add_fps_option(CLI::App* app, double* value) {
+  return app->add_option("--fps", *value, "Motion frame rate (frames per second)")->check(CLI::Range(1.0, 240.0));
+}
+
+CLI::Option* add_subtitles_option(CLI::App* app, std::string* value) {
+  return app->add_option("--subtitles", *value, "Motion subtitles (.srt) to use instead of reasoning them")
+      ->check(CLI::ExistingFile);
+}
+
+CLI::Option* add_guidance_option(CLI::App* app, double* value) {
+  return app->add_option("--guidance", *value, "Classifier-free guidance weight on the subtitles (1 = none)")
+      ->check(CLI::Range(0.0, 20.0));
+}
+
+CLI::Option* add_steps_option(CLI::App* app, int* value) {
+  return app->add_option("--steps", *value, "DDIM sampling steps")->check(CLI::Range(1, 1000));
+}
+
+void add_llm_options(CLI::App* app, LlmOptions* o) {
+  app->add_option("--llm-url", o->url, "OpenAI-compatible endpoint base URL (e.g. http://127.0.0.1:8080/v1); empty = offline reasoner")
+      ->envname("THINK2SING_LLM_URL");
+  app->add_option("--llm-model", o->model, "Model name sent to the LLM endpoint")->envname("THINK2SING_LLM_MODEL");
+  app->add_flag("--offline", o->offline, "Use the offline reasoner even when an LLM is configured");
+  app->add_option("--llm-timeout", o->timeout_s, "Overall deadline for the LLM, seconds")->check(CLI::Range(1.0, 3600.0));
+  app->add_option("--rounds", o->rounds, "Maximum Sing-CoT validation/feedback rounds")->check(CLI::Range(1, 10));
+}
+
+}  // namespace t2s::cli

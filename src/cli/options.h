@@ -1,0 +1,42 @@
+#pragma once
+// Options shared by several subcommands, each declared once here (flag, help text,
+// default, environment variable). A subcommand calls add_*_option to take one.
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace t2s::cli {
+
+// Global UI settings, set by the root options before any subcommand runs.
+struct UiSettings {
+  bool quiet = false;
+  bool verbose = false;
+  int threads = 0;  // 0 = all cores
+};
+UiSettings& ui_settings();
+
+CLI::Option* add_output_option(CLI::App* app, std::string* value, const std::string& what, bool required = true);
+CLI::Option* add_audio_input(CLI::App* app, std::string* value);  // positional, existing file
+CLI::Option* add_motion_input(CLI::App* app, std::string* value);  // positional, existing .npz
+CLI::Option* add_lyrics_option(CLI::App* app, std::string* value);
+CLI::Option* add_model_option(CLI::App* app, std::string* value);
+CLI::Option* add_index_option(CLI::App* app, std::string* value);
+CLI::Option* add_head_option(CLI::App* app, std::string* value);
+CLI::Option* add_seed_option(CLI::App* app, std::uint64_t* value);
+CLI::Option* add_fps_option(CLI::App* app, double* value);
+CLI::Option* add_subtitles_option(CLI::App* app, std::string* value);
+CLI::Option* add_guidance_option(CLI::App* app, double* value);
+CLI::Option* add_steps_option(CLI::App* app, int* value);
+
+// The LLM backend of Sing-CoT (OpenAI-compatible /v1/chat/completions) or the offline reasoner.
+struct LlmOptions {
+  std::string url;
+  std::string model;
+  bool offline = false;
+  double timeout_s = 60.0;
+  int rounds = 3;
+};
+void add_llm_options(CLI::App* app, LlmOptions* options);
+
+}  // namespace t2s::cli

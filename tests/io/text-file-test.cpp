@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include "think2sing/core/error.h"
+#include "think2sing/io/srt.h"
+#include "think2sing/io/text-file.h"
+#include "test-support.h"
+
+namespace t2s {
+namespace {
+
+TEST(TextFile, StripsBomAndValidatesUtf8) {
+  auto dir = test::scratch_dir("text-file");
+  test::write_file(dir / "bom.txt", "\xEF\xBB\xBFhello\n");
+  EXPECT_EQ(read_text_file(dir / "bom.txt"), "hello\n");
+  test::write_file(dir / "latin1.txt", "ok line\ncaf\xE9 au lait\n");
+  try {
+    read_text_file(dir / "latin1.txt");
+    FAIL();
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("latin1.txt"), std::string::npos) << m;
+    EXPECT_NE(m.find("line 2"), std::string::npos) << m;
+    EXPECT_NE(m.find("UTF-8"), std::string::npos) << m;
+  }
+  EXPECT_THROW(read_text_file(dir / "nope.txt"), InputError);
+  test::write_file(dir / "big.txt", std::string(2000, 'a'));
+  EXPECT_THROW(read_text_file(dir / "big.txt", 1000), InputError);
+}
+
+TEST(TextFile, Utf8Validator) {
+  EXPECT_FALSE(find_invalid_utf8("plain ascii"));
+  EXPECT_FALSE(find_invalid_utf8("\xC3\xA9\xE2\x82\xAC\xF0\x9F\x8E\xB5"));  // é € 🎵
+  EXPECT_EQ(find_invalid_utf8("ab\xC0\xAF"), 2u);                           // overlong
+  EXPECT_EQ(find_invalid_utf8("\xED\xA0\x80"), 0u);                         // surrogate
+  EXPECT_EQ(find_invalid_utf8("x\xE2\x82"), 1u);                            // truncated
+}
+
+TEST(TextFile, SplitLinesHandlesAllEndings) {
+  auto lines = split_lines("a\r\nb\nc\rd");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "a");
+  EXPECT_EQ(lines[3], "d");
+  EXPECT_EQ(split_lines("a\n\nb\n").size(), 3u);
+}
+
+TEST(Srt, TimesParseAndFormat) {
+  double t;
+  ASSERT_TRUE(parse_srt_time("01:02:03,456", &t));
+  EXPECT_DOUBLE_EQ(t, 3723.456);
+  ASSERT_TRUE(parse_srt_time("00:00:01.5", &t));
+  EXPECT_DOUBLE_EQ(t, 1.5);
+  EXPECT_FALSE(parse_srt_time("00:61:00,000", &t));
+  EXPECT_FALSE(parse_srt_time("garbage", &t));
+  EXPECT_FALSE(parse_srt_time("00:00:01,0000", &t));
+  EXPECT_EQ(format_srt_time(3723.456), "01:02:03,456");
+  EXPECT_EQ(format_srt_time(0.0005), "00:00:00,001");
+}
+
+TEST(Srt, ParsesCrlfMissingIndexAndFinalNewline) {
+  auto blocks = parse_srt("1\r\n00:00:01,000 --> 00:00:02,000\r\nhello\r\nworld\r\n\r\n00:00:03,000 --> 00:00:04,500\r\nbye", "s.srt");
+  ASSERT_EQ(blocks.size(), 2u);
+  EXPECT_EQ(blocks[0].lines, (std::vector<std::string>{"hello", "world"}));
+  EXPECT_DOUBLE_EQ(blocks[1].end, 4.5);
+  EXPECT_EQ(blocks[1].line_number, 6);
+  try {
+    parse_srt("1\n00:00:01,000 --> 00:00:02,000\nhi\n\n2\n00:00:0x,000 --> 00:00:03,000\nyo\n", "bad.srt");
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.srt:6"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace t2s
