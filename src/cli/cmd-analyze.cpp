@@ -1,6 +1,11 @@
 // think2sing analyze: audio (+ lyrics) -> subtitle units with acoustic descriptors (paper §AGRA).
+#include <cstdlib>
+
 #include "commands.h"
 #include "options.h"
+#include "progress-bar.h"
+#include "think2sing/audio/analysis.h"
+#include "think2sing/core/log.h"
 
 namespace t2s::cli {
 namespace {
@@ -15,6 +20,29 @@ struct AnalyzeOptions {
   std::string frames;
   double fps = 30.0;
 };
+
+void run_analyze(const AnalyzeOptions& o) {
+  AnalysisOptions options;
+  options.fps = o.fps;
+  options.lyrics = o.lyrics;
+  options.accompaniment = o.accompaniment;
+  if (!o.asr_url.empty()) {
+    AsrConfig asr;
+    asr.url = o.asr_url;
+    asr.model = o.asr_model;
+    // The key comes from the environment only, never a flag (it would land in shell history).
+    if (const char* key = std::getenv("THINK2SING_ASR_API_KEY")) asr.api_key = key;
+    options.asr = asr;
+  }
+  if (!o.thresholds.empty()) options.thresholds = load_thresholds(o.thresholds);
+  ProgressBar bar("analyze", "steps");
+  const Analysis analysis = analyze_audio(o.audio, options, bar.progress());
+  bar.finish();
+  write_analysis(analysis, o.output, o.frames);
+  log_info("analyzed {:.1f} s: {} lines ({} lyrics), {} beats at {:.1f} BPM, silence rate {:.3f} -> {}",
+           analysis.duration, analysis.lines.size(), analysis.lyrics_source, analysis.beats.times.size(),
+           analysis.beats.tempo_bpm, analysis.silence_rate, o.output);
+}
 }  // namespace
 
 void add_analyze_command(CLI::App& root, CommandRegistry& registry) {
@@ -32,7 +60,7 @@ void add_analyze_command(CLI::App& root, CommandRegistry& registry) {
   add_fps_option(cmd, &o->fps);
   cmd->add_option("--frames", o->frames, "Also write per-frame features as CSV to this path");
   add_output_option(cmd, &o->output, "directory (analysis.json, lines.srt, features.t2sf)");
-  registry.add(cmd, [o] { not_built("analyze"); });
+  registry.add(cmd, [o] { run_analyze(*o); });
 }
 
 }  // namespace t2s::cli

@@ -1,0 +1,86 @@
+#pragma once
+// The whole `think2sing analyze` pipeline (paper §AGRA, the query side): a recording and
+// optional lyrics in; subtitle units sub_s = (τ_start, τ_end, [lyric_s, D_s]) with the acoustic
+// description D_s, music beats and tempo, the silence rate, and the frame features out.
+//
+// Lyric timing, in order of preference: a timed LRC/SRT file is trusted; a plain-text file is
+// aligned to the detected phrases; without lyrics, an ASR endpoint if configured; otherwise the
+// phrases become untexted units.
+//
+// Thread-safe: analyze_audio keeps no shared state (several may run at once).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "think2sing/audio/acoustic-descriptors.h"
+#include "think2sing/audio/asr-client.h"
+#include "think2sing/audio/audio-decoder.h"
+#include "think2sing/audio/beat-tracker.h"
+#include "think2sing/audio/frame-features.h"
+#include "think2sing/audio/vocal-activity.h"
+#include "think2sing/core/progress.h"
+
+namespace t2s {
+
+struct AnalysisOptions {
+  double fps = kDefaultMotionFps;              // motion frame rate of the frame features
+  std::filesystem::path lyrics;                // .lrc/.srt (trusted) or .txt (aligned); empty: none
+  std::filesystem::path accompaniment;         // beats from this file instead of the input
+  std::optional<AsrConfig> asr;                // used when no lyrics are given
+  std::optional<DescriptorThresholds> thresholds;  // global thresholds; default: this singer's lines
+  double untexted_gap_s = 0.35;                // untexted units: phrases closer than this are joined
+};
+
+// One subtitle unit.
+struct AnalyzedLine {
+  double start = 0.0;  // seconds
+  double end = 0.0;
+  std::string text;    // empty for an untexted unit
+  int syllables = 0;   // 0 when untexted
+  AcousticDescriptors descriptors;
+};
+
+struct Analysis {
+  std::string source_path;
+  AudioInfo source;                  // of the input file
+  double duration = 0.0;             // seconds (of the decoded signal)
+  std::string lyrics_source = "none";  // "lrc", "srt", "aligned", "asr", "none"
+  std::vector<AnalyzedLine> lines;
+  DescriptorThresholds thresholds;
+  Beats beats;
+  std::string beats_source = "mix";  // "mix" or "accompaniment"
+  double silence_rate = 0.0;         // non-vocal segments / all segments (see analysis_json)
+  std::vector<Phrase> phrases;       // detected vocal activity
+  std::vector<HopFeature> hops;      // 10 ms detector outputs
+  FrameFeatures frames;              // at options.fps
+};
+
+// Runs the pipeline. Throws InputError for unreadable audio/lyrics, UserError for bad options
+// or ASR failures. Silence or noise gives a valid analysis with no lines.
+Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions& options = {},
+                       const Progress& progress = {});
+
+// Silence rate (paper's dataset section: non-vocal / total segments). The segments are the
+// units plus every gap of at least kMinSilentSegmentS around them (an instrumental break, not
+// a breath); a segment is non-vocal when less than 10 % of it is vocal activity.
+// 1 for a recording with no vocal activity, 0 for an empty one.
+inline constexpr double kMinSilentSegmentS = 2.0;
+double silence_rate(const std::vector<AnalyzedLine>& lines, const std::vector<Phrase>& phrases, double duration);
+
+// analysis.json (schema in docs/FORMATS.md).
+nlohmann::json analysis_json(const Analysis& analysis);
+// lines.srt: one block per unit, text `lyric  [volume=high pitch=moderate rate=low]`.
+std::string lines_srt(const Analysis& analysis);
+// The bracketed description of one unit, e.g. "[volume=high pitch=moderate rate=low]"
+// (a descriptor without a value is left out).
+std::string describe_levels(const AcousticDescriptors& d);
+
+// Writes analysis.json, lines.srt and features.t2sf into `out_dir` (created if needed), and
+// the frame CSV to `frames_csv` when it is non-empty. Every file is written atomically.
+void write_analysis(const Analysis& analysis, const std::filesystem::path& out_dir,
+                    const std::filesystem::path& frames_csv = {});
+
+}  // namespace t2s

@@ -1,0 +1,54 @@
+#pragma once
+// Streaming front end of the analysis: 16 kHz mono samples in, per-hop detector outputs
+// (f0, voicing, loudness, onset strength; 10 ms hop) and pooled frame features out.
+// Every detector sees a window centred on the hop time t_j = j * 10 ms (zero-padded at
+// both ends), so all features share one time grid without latency corrections.
+//
+// Memory: a window of 1024 samples plus the outputs (a few hundred bytes per second).
+// Not thread-safe per object.
+#include <cstdint>
+#include <vector>
+
+#include "think2sing/audio/frame-features.h"
+#include "think2sing/audio/mel-spectrogram.h"
+#include "think2sing/audio/onset-strength.h"
+#include "think2sing/audio/pitch-tracker.h"
+
+namespace t2s {
+
+class FeatureExtractor {
+ public:
+  // with_pitch = false skips the pitch tracker (f0 and voicing stay 0): for beat tracking only.
+  explicit FeatureExtractor(double fps = kDefaultMotionFps, const PitchConfig& pitch = {}, bool with_pitch = true);
+
+  // Feeds 16 kHz mono samples.
+  void process(const float* samples, std::size_t n);
+  // Ends the stream; afterwards hops() and take_frames() hold the results.
+  void finish();
+
+  std::int64_t samples_seen() const { return total_samples_; }
+  double duration() const { return static_cast<double>(total_samples_) / kSampleRate; }
+  const std::vector<HopFeature>& hops() const { return hops_; }
+  FrameFeatures take_frames() { return std::move(frames_); }
+
+  static constexpr int kSampleRate = 16000;
+  static constexpr int kHop = 160;             // 10 ms
+  static constexpr int kHalfWindow = 512;      // the widest window (pitch, 1024) / 2
+
+ private:
+  void run_hop();  // computes hop next_hop_ from buffer_
+  std::vector<float> buffer_;      // samples from absolute index buffer_start_
+  std::int64_t buffer_start_ = 0;
+  std::int64_t total_samples_ = 0;
+  std::int64_t next_hop_ = 0;
+  bool with_pitch_ = true;
+  MelSpectrogram mel_;
+  PitchTracker pitch_;
+  OnsetStrength onset_;
+  FramePooler pooler_;
+  std::vector<float> mel_frame_;
+  std::vector<HopFeature> hops_;
+  FrameFeatures frames_;
+};
+
+}  // namespace t2s

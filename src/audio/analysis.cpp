@@ -1,0 +1,252 @@
+#include "think2sing/audio/analysis.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "think2sing/audio/feature-extractor.h"
+#include "think2sing/audio/pitch-tracker.h"
+#include "think2sing/audio/resampler.h"
+#include "think2sing/core/atomic-file.h"
+#include "think2sing/core/error.h"
+#include "think2sing/core/log.h"
+#include "think2sing/io/srt.h"
+#include "think2sing/lyrics/lyric-alignment.h"
+#include "think2sing/lyrics/syllables.h"
+#include "think2sing/lyrics/timed-lyrics.h"
+
+namespace t2s {
+namespace {
+
+constexpr std::int64_t kProgressSteps = 1000;
+// Phrase bridging for lyric alignment (see VocalActivityConfig for the coarse defaults).
+constexpr double kFineSilentGapS = 0.04;
+constexpr double kFineConsonantGapS = 0.08;
+
+// Decodes, resamples and runs the frame features, block by block.
+void run_front_end(AudioDecoder& decoder, FeatureExtractor& features, const Progress& progress) {
+  Resampler resampler(decoder.info().sample_rate, kAnalysisSampleRate);
+  std::vector<float> block, resampled;
+  const std::int64_t total = std::max<std::int64_t>(decoder.info().frames, 1);
+  bool more = true;
+  while (more) {
+    more = decoder.read_mono(block);
+    resampled.clear();
+    resampler.process(block, !more, resampled);
+    features.process(resampled.data(), resampled.size());
+    progress(std::min(decoder.position(), total) * kProgressSteps / total, kProgressSteps, "audio features");
+  }
+  features.finish();
+}
+
+// The end of the vocal activity that starts at or after `start` (untexted-unit rule).
+double activity_end_after(const std::vector<Phrase>& units, double start, double fallback) {
+  for (const auto& u : units) {
+    if (u.end > start + 0.05) return u.end;
+  }
+  return fallback;
+}
+
+std::vector<AnalyzedLine> lines_from_timed(const TimedLyrics& lyrics, const std::vector<Phrase>& units,
+                                           double duration) {
+  std::vector<AnalyzedLine> lines;
+  for (const auto& l : lyrics.lines) {
+    if (l.start >= duration) continue;
+    AnalyzedLine a;
+    a.start = l.start;
+    a.end = l.end >= 0.0 ? l.end : activity_end_after(units, l.start, std::min(duration, l.start + 5.0));
+    a.end = std::clamp(a.end, a.start, duration);
+    a.text = l.text;
+    a.syllables = count_syllables(l.text);
+    lines.push_back(std::move(a));
+  }
+  return lines;
+}
+
+}  // namespace
+
+std::string describe_levels(const AcousticDescriptors& d) {
+  std::vector<std::string> parts;
+  if (d.volume) parts.push_back(fmt::format("volume={}", level_name(*d.volume)));
+  if (d.pitch) parts.push_back(fmt::format("pitch={}", level_name(*d.pitch)));
+  if (d.rate) parts.push_back(fmt::format("rate={}", level_name(*d.rate)));
+  std::string out = "[";
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? " " : "") + parts[i];
+  return out + "]";
+}
+
+double silence_rate(const std::vector<AnalyzedLine>& lines, const std::vector<Phrase>& phrases, double duration) {
+  if (duration <= 0.0) return 0.0;
+  std::vector<Phrase> segments;
+  double cursor = 0.0;
+  for (const auto& l : lines) {
+    if (l.start - cursor >= kMinSilentSegmentS) segments.push_back({cursor, l.start});
+    segments.push_back({l.start, l.end});
+    cursor = std::max(cursor, l.end);
+  }
+  if (duration - cursor >= kMinSilentSegmentS || segments.empty()) segments.push_back({cursor, duration});
+  int silent = 0;
+  for (const auto& s : segments) {
+    if (active_seconds(phrases, s.start, s.end) < 0.1 * s.duration()) ++silent;
+  }
+  return static_cast<double>(silent) / static_cast<double>(segments.size());
+}
+
+Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions& options, const Progress& progress) {
+  Analysis a;
+  a.source_path = audio.string();
+  // Lyrics first: a bad lyrics file fails before minutes of audio work.
+  std::optional<TimedLyrics> lyrics;
+  if (!options.lyrics.empty()) lyrics = load_lyrics(options.lyrics);
+
+  AudioDecoder decoder(audio);
+  a.source = decoder.info();
+  FeatureExtractor features(options.fps);
+  const bool own_beats = options.accompaniment.empty();
+  const std::int64_t front_span = own_beats ? 950 : 800;
+  run_front_end(decoder, features, progress.slice(0, front_span, kProgressSteps));
+  a.duration = features.duration();
+  a.hops = features.hops();
+  a.frames = features.take_frames();
+  if (own_beats) {
+    std::vector<float> onset;
+    onset.reserve(a.hops.size());
+    for (const auto& h : a.hops) onset.push_back(h.onset_strength);
+    a.beats = track_beats(onset, kHopSeconds);
+  } else {
+    a.beats = track_beats_file(options.accompaniment, progress.slice(front_span, 150, kProgressSteps));
+    a.beats_source = "accompaniment";
+  }
+  progress(950, kProgressSteps, "lyrics");
+
+  a.phrases = detect_phrases(a.hops);
+  const std::vector<Phrase> units = merge_phrases(a.phrases, options.untexted_gap_s);
+  if (!lyrics && options.asr && !options.asr->url.empty()) {
+    lyrics = transcribe_audio(audio, *options.asr);
+    a.lyrics_source = "asr";
+  }
+  if (lyrics && lyrics->timed()) {
+    if (a.lyrics_source != "asr") a.lyrics_source = lyrics->format == LyricsFormat::kLrc ? "lrc" : "srt";
+    a.lines = lines_from_timed(*lyrics, units, a.duration);
+  } else if (lyrics) {
+    a.lyrics_source = "aligned";
+    std::vector<std::string> texts;
+    for (const auto& l : lyrics->lines) texts.push_back(l.text);
+    // Align on finer phrases: a rest between lines can be as short as a stop consonant.
+    VocalActivityConfig fine;
+    fine.max_silent_gap_s = kFineSilentGapS;
+    fine.max_consonant_gap_s = kFineConsonantGapS;
+    for (const auto& l : align_lyrics(texts, detect_phrases(a.hops, fine))) {
+      a.lines.push_back({l.start, l.end, l.text, l.syllables, {}});
+    }
+    if (a.lines.empty() && !texts.empty()) {
+      log_warn("no sung phrases found in '{}': the lyrics could not be aligned", audio.string());
+    }
+  } else {
+    for (const auto& u : units) a.lines.push_back({u.start, u.end, "", 0, {}});
+  }
+
+  const double gate = vocal_gate_dbfs(a.hops);
+  std::vector<AcousticDescriptors> described;
+  for (auto& l : a.lines) described.push_back(describe_line(a.hops, a.phrases, gate, l.start, l.end, l.syllables));
+  a.thresholds = options.thresholds ? *options.thresholds : singer_thresholds(described);
+  discretise(described, a.thresholds);
+  for (std::size_t i = 0; i < a.lines.size(); ++i) a.lines[i].descriptors = described[i];
+  a.silence_rate = silence_rate(a.lines, a.phrases, a.duration);
+  progress(kProgressSteps, kProgressSteps, "done");
+  return a;
+}
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v, int decimals) {
+  if (!v) return nullptr;
+  const double scale = std::pow(10.0, decimals);
+  return std::round(*v * scale) / scale;
+}
+
+nlohmann::json optional_level(const std::optional<Level>& v) {
+  return v ? nlohmann::json(level_name(*v)) : nlohmann::json(nullptr);
+}
+
+double round_to(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(v * scale) / scale;
+}
+
+}  // namespace
+
+nlohmann::json analysis_json(const Analysis& a) {
+  nlohmann::json lines = nlohmann::json::array();
+  for (std::size_t i = 0; i < a.lines.size(); ++i) {
+    const auto& l = a.lines[i];
+    const auto& d = l.descriptors;
+    lines.push_back({
+        {"index", i + 1},
+        {"start", round_to(l.start, 3)},
+        {"end", round_to(l.end, 3)},
+        {"text", l.text},
+        {"syllables", l.syllables},
+        {"voiced_s", round_to(d.voiced_s, 3)},
+        {"volume_dbfs", optional_number(d.volume_dbfs, 2)},
+        {"pitch_hz", optional_number(d.pitch_hz, 2)},
+        {"pitch_midi", d.pitch_hz ? optional_number(hz_to_midi(*d.pitch_hz), 2) : nlohmann::json(nullptr)},
+        {"rate_syllables_per_s", optional_number(d.rate_syllables_per_s, 3)},
+        {"volume", optional_level(d.volume)},
+        {"pitch", optional_level(d.pitch)},
+        {"rate", optional_level(d.rate)},
+    });
+  }
+  nlohmann::json beats = nlohmann::json::array();
+  for (double t : a.beats.times) beats.push_back(round_to(t, 3));
+  nlohmann::json phrases = nlohmann::json::array();
+  for (const auto& p : a.phrases) phrases.push_back({round_to(p.start, 3), round_to(p.end, 3)});
+  return {
+      {"format", "think2sing-analysis"},
+      {"version", 1},
+      {"source",
+       {{"path", a.source_path},
+        {"format", a.source.format},
+        {"sample_rate", a.source.sample_rate},
+        {"channels", a.source.channels}}},
+      {"analysis_sample_rate", kAnalysisSampleRate},
+      {"duration_s", round_to(a.duration, 3)},
+      {"fps", a.frames.fps},
+      {"frames", a.frames.frames()},
+      {"features_file", "features.t2sf"},
+      {"lyrics_source", a.lyrics_source},
+      {"lines", lines},
+      {"thresholds", thresholds_to_json(a.thresholds)},
+      {"tempo_bpm", round_to(a.beats.tempo_bpm, 2)},
+      {"beats_source", a.beats_source},
+      {"beats", beats},
+      {"silence_rate", round_to(a.silence_rate, 4)},
+      {"phrases", phrases},
+  };
+}
+
+std::string lines_srt(const Analysis& a) {
+  std::vector<SrtBlock> blocks;
+  for (const auto& l : a.lines) {
+    SrtBlock b;
+    b.start = l.start;
+    b.end = l.end;
+    b.lines.push_back((l.text.empty() ? std::string() : l.text + "  ") + describe_levels(l.descriptors));
+    blocks.push_back(std::move(b));
+  }
+  return write_srt(blocks);
+}
+
+void write_analysis(const Analysis& a, const std::filesystem::path& out_dir, const std::filesystem::path& frames_csv) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw UserError(fmt::format("cannot create output directory '{}': {}", out_dir.string(), ec.message()));
+  write_file_atomic(out_dir / "analysis.json", analysis_json(a).dump(2) + "\n");
+  write_file_atomic(out_dir / "lines.srt", lines_srt(a));
+  write_frame_features(out_dir / "features.t2sf", a.frames);
+  if (!frames_csv.empty()) write_file_atomic(frames_csv, frame_features_csv(a.frames));
+}
+
+}  // namespace t2s

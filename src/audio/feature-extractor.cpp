@@ -1,0 +1,54 @@
+#include "think2sing/audio/feature-extractor.h"
+
+#include "think2sing/audio/loudness.h"
+
+namespace t2s {
+
+FeatureExtractor::FeatureExtractor(double fps, const PitchConfig& pitch, bool with_pitch)
+    : buffer_(kHalfWindow, 0.0f),  // zeros before the first sample
+      buffer_start_(-kHalfWindow),
+      with_pitch_(with_pitch),
+      mel_(MelConfig{}),
+      pitch_(pitch),
+      onset_(MelConfig{}.bands),
+      pooler_(fps, MelConfig{}.bands),
+      mel_frame_(MelConfig{}.bands) {}
+
+void FeatureExtractor::run_hop() {
+  const std::int64_t centre = next_hop_ * kHop;
+  const float* at_centre = buffer_.data() + (centre - buffer_start_);
+  const int mel_half = mel_.config().window / 2;
+  mel_.compute(at_centre - mel_half, mel_frame_.data());
+  HopFeature hop;
+  hop.loudness_dbfs = static_cast<float>(rms_dbfs(at_centre - mel_half, static_cast<std::size_t>(2 * mel_half)));
+  const PitchEstimate p = with_pitch_ ? pitch_.estimate(at_centre - pitch_.config().window / 2) : PitchEstimate{};
+  hop.f0_hz = static_cast<float>(p.f0_hz);
+  hop.voicing = static_cast<float>(p.confidence);
+  hop.onset_strength = onset_.next(mel_frame_.data());
+  hops_.push_back(hop);
+  pooler_.add(hop, mel_frame_.data());
+  ++next_hop_;
+}
+
+void FeatureExtractor::process(const float* samples, std::size_t n) {
+  buffer_.insert(buffer_.end(), samples, samples + n);
+  total_samples_ += static_cast<std::int64_t>(n);
+  const std::int64_t buffer_end = buffer_start_ + static_cast<std::int64_t>(buffer_.size());
+  while (next_hop_ * kHop + kHalfWindow <= buffer_end) run_hop();
+  // Drop samples no later window needs (amortised: only when a good chunk is dead).
+  const std::int64_t keep_from = next_hop_ * kHop - kHalfWindow;
+  if (keep_from - buffer_start_ > 8192) {
+    buffer_.erase(buffer_.begin(), buffer_.begin() + (keep_from - buffer_start_));
+    buffer_start_ = keep_from;
+  }
+}
+
+void FeatureExtractor::finish() {
+  // Hops whose centre lies inside the signal; pad with zeros after the end.
+  const std::int64_t hops = total_samples_ > 0 ? (total_samples_ - 1) / kHop + 1 : 0;
+  buffer_.resize(buffer_.size() + 2 * kHalfWindow, 0.0f);
+  while (next_hop_ < hops) run_hop();
+  frames_ = pooler_.finish(duration());
+}
+
+}  // namespace t2s
