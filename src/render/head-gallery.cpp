@@ -1,0 +1,132 @@
+#include "think2sing/render/head-gallery.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "think2sing/core/error.h"
+#include "think2sing/render/rasterizer.h"
+
+namespace t2s {
+namespace {
+
+constexpr float kPi = 3.14159265f;
+
+Camera camera_for(GalleryView view) {
+  // Frames the built-in head's 0.33 m from the neck base to the top of the skull.
+  const float azimuth = view == GalleryView::kFront ? 0.0f : (view == GalleryView::kThreeQuarter ? -38.0f : -90.0f);
+  const float a = azimuth * kPi / 180.0f, distance = 1.25f;
+  Camera c;
+  c.target = {0.0f, -0.028f, 0.0f};
+  c.eye = {distance * std::sin(a), 0.06f, distance * std::cos(a)};
+  c.fov_y_degrees = 16.0f;
+  return c;
+}
+
+}  // namespace
+
+std::vector<GalleryPose> gallery_poses(const HeadModel& head) {
+  std::vector<GalleryPose> all;
+  auto add = [&](std::string name, std::vector<std::pair<std::string, float>> w, HeadPose pose = {}) {
+    all.push_back({std::move(name), std::move(w), pose});
+  };
+  add("neutral", {});
+  add("smile", {{"mouthSmileLeft", 1.0f}, {"mouthSmileRight", 1.0f}, {"cheekSquintLeft", 0.6f}, {"cheekSquintRight", 0.6f},
+                {"eyeSquintLeft", 0.3f}, {"eyeSquintRight", 0.3f}});
+  add("brows-up", {{"browInnerUp", 1.0f}, {"browOuterUpLeft", 1.0f}, {"browOuterUpRight", 1.0f}, {"eyeWideLeft", 0.6f},
+                   {"eyeWideRight", 0.6f}});
+  add("blink", {{"eyeBlinkLeft", 1.0f}, {"eyeBlinkRight", 1.0f}});
+  HeadPose jaw;
+  jaw.jaw = {0.35f, 0.0f, 0.0f};
+  add("jaw-open", {}, jaw);
+  add("frown", {{"mouthFrownLeft", 1.0f}, {"mouthFrownRight", 1.0f}, {"browDownLeft", 1.0f}, {"browDownRight", 1.0f},
+                {"noseSneerLeft", 0.4f}, {"noseSneerRight", 0.4f}});
+  add("pucker", {{"mouthPucker", 1.0f}});
+  HeadPose turn;
+  turn.neck = {0.08f, 0.5f, 0.06f};
+  add("head-turned", {}, turn);
+  std::vector<GalleryPose> usable;
+  for (auto& p : all) {
+    bool ok = true;
+    for (const auto& [name, w] : p.weights) {
+      const auto& names = head.expression_names();
+      ok = ok && std::find(names.begin(), names.end(), name) != names.end();
+    }
+    if (ok) usable.push_back(std::move(p));
+  }
+  return usable;
+}
+
+RgbImage render_head(const HeadModel& head, const std::vector<float>& colors, const GalleryPose& pose, GalleryView view,
+                     int size) {
+  const auto& names = head.expression_names();
+  std::vector<float> psi(head.num_expressions(), 0.0f);
+  for (const auto& [name, w] : pose.weights) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InternalError("gallery: head '" + head.id() + "' has no expression " + name);
+    psi[static_cast<std::size_t>(it - names.begin())] = w;
+  }
+  std::vector<float> verts(head.num_vertices() * 3);
+  head.vertices(pose.pose, psi.data(), psi.size(), nullptr, 0, verts.data());
+
+  Rasterizer r(size, size, 3);
+  r.clear({0.30f, 0.32f, 0.36f}, {0.07f, 0.075f, 0.085f});
+  MeshView mesh;
+  mesh.positions = verts.data();
+  mesh.num_vertices = head.num_vertices();
+  mesh.faces = &head.faces();
+  mesh.colors = colors.empty() ? nullptr : colors.data();
+  r.draw(mesh, camera_for(view), Lighting::studio());
+  return r.resolve();
+}
+
+std::vector<std::filesystem::path> write_head_gallery(const HeadModel& head, const std::vector<float>& colors,
+                                                      const std::filesystem::path& dir, int size) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw UserError("cannot create output directory '" + dir.string() + "': " + ec.message());
+  std::vector<std::filesystem::path> written;
+  std::vector<RgbImage> tiles;
+  const int tile = std::max(64, size * 3 / 8);
+  for (const auto& pose : gallery_poses(head)) {
+    for (GalleryView view : {GalleryView::kFront, GalleryView::kThreeQuarter}) {
+      const RgbImage img = render_head(head, colors, pose, view, size);
+      const auto path = dir / (pose.name + (view == GalleryView::kFront ? "-front.png" : "-34.png"));
+      write_png(path, img);
+      written.push_back(path);
+      // Tile: box-downsampled still.
+      RgbImage t(tile, tile);
+      for (int y = 0; y < tile; ++y) {
+        for (int x = 0; x < tile; ++x) {
+          const int x0 = x * size / tile, x1 = std::max(x0 + 1, (x + 1) * size / tile);
+          const int y0 = y * size / tile, y1 = std::max(y0 + 1, (y + 1) * size / tile);
+          for (int k = 0; k < 3; ++k) {
+            int acc = 0;
+            for (int yy = y0; yy < y1; ++yy) {
+              for (int xx = x0; xx < x1; ++xx) acc += img.at(xx, yy)[k];
+            }
+            t.at(x, y)[k] = static_cast<std::uint8_t>(acc / ((x1 - x0) * (y1 - y0)));
+          }
+        }
+      }
+      tiles.push_back(std::move(t));
+    }
+  }
+  GalleryPose neutral;
+  neutral.name = "neutral";
+  const auto profile = dir / "neutral-profile.png";
+  write_png(profile, render_head(head, colors, neutral, GalleryView::kProfile, size));
+  written.push_back(profile);
+
+  const int columns = 4, rows = static_cast<int>((tiles.size() + columns - 1) / columns);
+  RgbImage sheet(columns * tile, rows * tile);
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    const int ox = static_cast<int>(i % columns) * tile, oy = static_cast<int>(i / columns) * tile;
+    for (int y = 0; y < tile; ++y) std::copy_n(tiles[i].at(0, y), tile * 3, sheet.at(ox, oy + y));
+  }
+  const auto sheet_path = dir / "contact-sheet.png";
+  write_png(sheet_path, sheet);
+  written.push_back(sheet_path);
+  return written;
+}
+
+}  // namespace t2s
