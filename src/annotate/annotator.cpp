@@ -1,0 +1,215 @@
+#include "think2sing/annotate/annotator.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <atomic>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "event-detectors.h"
+#include "think2sing/annotate/face-signals.h"
+
+namespace t2s {
+namespace {
+
+using Mat3 = std::array<double, 9>;
+
+Mat3 rodrigues(const float* r) {
+  double x = r[0], y = r[1], z = r[2];
+  double th = std::sqrt(x * x + y * y + z * z);
+  Mat3 m{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  if (th < 1e-12) return m;
+  x /= th, y /= th, z /= th;
+  double c = std::cos(th), s = std::sin(th), C = 1 - c;
+  m = {c + x * x * C,     x * y * C - z * s, x * z * C + y * s,
+       y * x * C + z * s, c + y * y * C,     y * z * C - x * s,
+       z * x * C - y * s, z * y * C + x * s, c + z * z * C};
+  return m;
+}
+
+Mat3 mul(const Mat3& a, const Mat3& b) {
+  Mat3 m{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) m[3 * i + j] += a[3 * i + k] * b[3 * k + j];
+  return m;
+}
+
+// Rotation vector (axis * angle) of a rotation matrix.
+std::array<double, 3> rotation_log(const Mat3& m) {
+  double cos_th = std::clamp((m[0] + m[4] + m[8] - 1.0) * 0.5, -1.0, 1.0);
+  double th = std::acos(cos_th);
+  std::array<double, 3> w = {m[7] - m[5], m[2] - m[6], m[3] - m[1]};
+  double s = std::sin(th);
+  if (s < 1e-9) return {0, 0, 0};  // identity (a half-turn cannot occur in a head pose)
+  for (auto& v : w) v *= th / (2.0 * s);
+  return w;
+}
+
+// Head rotation in degrees per frame: the rotation vector of R(global) * R(neck).
+std::vector<float> head_rotation_degrees(const MotionSequence& m) {
+  const std::size_t n = m.frames();
+  std::vector<float> out(n * 3);
+  for (std::size_t t = 0; t < n; ++t) {
+    auto w = rotation_log(mul(rodrigues(&m.global_pose[3 * t]), rodrigues(&m.neck_pose[3 * t])));
+    for (int k = 0; k < 3; ++k) out[3 * t + k] = static_cast<float>(w[k] * 180.0 / M_PI);
+  }
+  return out;
+}
+
+// Landmarks [T*68*3] and region velocities (mean vertex speed per frame, metres/frame) with
+// global and neck pose zeroed, evaluated in parallel chunks so memory stays at a few frames.
+struct FrameMeasures {
+  std::vector<float> landmarks;
+  std::vector<float> brow_velocity;
+  std::vector<float> mouth_velocity;
+};
+
+FrameMeasures measure_frames(const HeadModel& head, const MotionSequence& m, const Progress& progress) {
+  const std::size_t n = m.frames(), e = m.num_expressions;
+  const auto& brows = head.region(HeadRegion::kEyebrows);
+  const auto& mouth = head.region(HeadRegion::kMouth);
+  FrameMeasures out;
+  out.landmarks.resize(n * kNumLandmarks * 3);
+  std::vector<float> brow_pos(n * brows.size() * 3), mouth_pos(n * mouth.size() * 3);
+  const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+  std::atomic<std::size_t> next{0}, done{0};
+  constexpr std::size_t kChunk = 64;
+  auto work = [&](bool report) {
+    std::vector<float> verts(head.num_vertices() * 3);
+    for (std::size_t c; (c = next.fetch_add(kChunk)) < n;) {
+      for (std::size_t t = c; t < std::min(n, c + kChunk); ++t) {
+        HeadPose pose;
+        std::copy_n(&m.jaw_pose[3 * t], 3, pose.jaw.begin());
+        head.vertices(pose, e ? &m.expression[t * e] : nullptr, e, nullptr, 0, verts.data());
+        head.landmarks68(verts.data(), &out.landmarks[t * kNumLandmarks * 3]);
+        for (std::size_t k = 0; k < brows.size(); ++k) std::copy_n(&verts[3 * brows[k]], 3, &brow_pos[(t * brows.size() + k) * 3]);
+        for (std::size_t k = 0; k < mouth.size(); ++k) std::copy_n(&verts[3 * mouth[k]], 3, &mouth_pos[(t * mouth.size() + k) * 3]);
+      }
+      std::size_t d = done.fetch_add(std::min(kChunk, n - c)) + std::min(kChunk, n - c);
+      if (report) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(n), "evaluating head");
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work, false);
+  work(true);  // progress is reported from the calling thread only
+  for (auto& th : pool) th.join();
+  progress(static_cast<std::int64_t>(n), static_cast<std::int64_t>(n), "evaluating head");
+  auto velocity = [n](const std::vector<float>& pos, std::size_t count) {
+    std::vector<float> v(n, 0.0f);
+    if (count == 0) return v;
+    for (std::size_t t = 1; t < n; ++t) {
+      double acc = 0.0;
+      for (std::size_t k = 0; k < count; ++k) {
+        const float* a = &pos[(t * count + k) * 3];
+        const float* b = &pos[((t - 1) * count + k) * 3];
+        acc += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+      }
+      v[t] = static_cast<float>(acc / count);
+    }
+    if (n > 1) v[0] = v[1];
+    return v;
+  };
+  out.brow_velocity = velocity(brow_pos, brows.size());
+  out.mouth_velocity = velocity(mouth_pos, mouth.size());
+  return out;
+}
+
+// Frame events -> timed, described subtitles sorted by start.
+std::vector<AnnotatedEvent> to_annotated(std::vector<annotate_detail::FrameEvent> events, const MotionSequence& motion,
+                                         const AnnotationOptions& o) {
+  const double fps = motion.fps;
+  std::vector<AnnotatedEvent> out;
+  std::uint64_t index = 0;
+  for (auto& e : events) {
+    AnnotatedEvent a;
+    a.meaning = e.meaning;
+    a.subtitle.region = e.meaning.region;
+    a.subtitle.start = e.begin / fps;
+    a.subtitle.end = std::min(motion.duration(), (e.end + 1) / fps);
+    a.subtitle.description = describe(e.meaning, o.seed * 1000003ull + index++, o.canonical);
+    a.measurements = std::move(e.measurements);
+    out.push_back(std::move(a));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.subtitle.start < b.subtitle.start; });
+  return out;
+}
+
+}  // namespace
+
+std::vector<MotionSubtitle> Annotation::subtitles() const {
+  std::vector<MotionSubtitle> subs;
+  for (const auto& e : events) subs.push_back(e.subtitle);
+  return subs;
+}
+
+Annotation annotate_motion(const HeadModel& head, const MotionSequence& motion, const AnnotationOptions& o,
+                           const Progress& progress) {
+  using namespace annotate_detail;
+  Annotation result;
+  const double fps = motion.fps;
+  const std::size_t n = motion.frames();
+  result.duration = motion.duration();
+  if (n < 2) return result;
+
+  auto frames = measure_frames(head, motion, progress);
+  auto signals = measure_face_signals(head, frames.landmarks, n);
+  auto brow_v = smooth(frames.brow_velocity, o.velocity_sigma_frames);
+  auto mouth_v = smooth(frames.mouth_velocity, o.velocity_sigma_frames);
+
+  std::vector<FrameEvent> events;
+  auto add = [&](std::vector<FrameEvent> v) { events.insert(events.end(), v.begin(), v.end()); };
+  add(detect_expression_events(brow_v, signals.au[static_cast<int>(ActionUnit::kAU1)], Region::kEyebrows, MotionKind::kBrowRaise, o));
+  add(detect_expression_events(brow_v, signals.au[static_cast<int>(ActionUnit::kAU4)], Region::kEyebrows, MotionKind::kBrowLower, o));
+  auto smiles = detect_expression_events(mouth_v, signals.au[static_cast<int>(ActionUnit::kAU12)], Region::kMouth, MotionKind::kSmileSinging, o);
+  for (auto& s : smiles) {
+    // Smile "during singing" when the lips are parted for a quarter of the interval or more.
+    int open = 0;
+    for (int t = s.begin; t <= s.end; ++t) open += signals.lip_gap_mm[t] > o.mouth_open_mm;
+    double frac = static_cast<double>(open) / (s.end - s.begin + 1);
+    s.measurements["lips_parted_fraction"] = frac;
+    if (frac < 0.25) s.meaning.kinds = {MotionKind::kSmileClosed};
+  }
+  add(std::move(smiles));
+  add(detect_expression_events(mouth_v, signals.au[static_cast<int>(ActionUnit::kAU15)], Region::kMouth, MotionKind::kFrown, o));
+  add(detect_eye_events(signals, fps, o));
+  add(detect_neck_events(head_rotation_degrees(motion), fps, o));
+  events = resolve_overlaps(std::move(events));
+
+  result.events = to_annotated(std::move(events), motion, o);
+  return result;
+}
+
+Annotation annotate_head_pose(const MotionSequence& motion, const AnnotationOptions& o) {
+  using namespace annotate_detail;
+  Annotation result;
+  result.duration = motion.duration();
+  if (motion.frames() < 2) return result;
+  result.events = to_annotated(detect_neck_events(head_rotation_degrees(motion), motion.fps, o), motion, o);
+  return result;
+}
+
+std::string annotation_to_json(const Annotation& a) {
+  nlohmann::json j;
+  j["duration"] = a.duration;
+  j["events"] = nlohmann::json::array();
+  for (const auto& e : a.events) {
+    nlohmann::json ev;
+    ev["region"] = std::string(region_name(e.subtitle.region));
+    ev["start"] = e.subtitle.start;
+    ev["end"] = e.subtitle.end;
+    ev["description"] = e.subtitle.description;
+    std::vector<std::string> kinds;
+    for (auto k : e.meaning.kinds) kinds.emplace_back(motion_kind_name(k));
+    ev["kinds"] = kinds;
+    ev["intensity"] = e.meaning.intensity == MotionIntensity::kStrongly ? "strongly"
+                      : e.meaning.intensity == MotionIntensity::kSlightly ? "slightly" : "";
+    ev["measurements"] = e.measurements;
+    j["events"].push_back(std::move(ev));
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace t2s

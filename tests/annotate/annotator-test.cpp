@@ -1,0 +1,180 @@
+// Planted events on the built-in head (issue acceptance): a brow raise of known strength 2.0-3.5 s,
+// a 1 s eye closure, a 0.2 s blink, a 25 degree head turn, a 12 degree alternating sway at 2 Hz and
+// a 6 degree nod. Each must be annotated with the right region, meaning and intensity, boundaries
+// within 0.15 s; the blink and the nod must produce nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "think2sing/annotate/annotator.h"
+#include "think2sing/annotate/subtitle-validator.h"
+#include "think2sing/core/atomic-file.h"
+#include "think2sing/head/head-model.h"
+#include "think2sing/motion/motion-file.h"
+#include "test-support.h"
+
+namespace t2s {
+namespace {
+
+constexpr float kFps = 30.0f;
+
+// A smooth 0 -> 1 -> 0 envelope: raised-cosine ramps of `ramp` seconds centred on a and b.
+float envelope(double t, double a, double b, double ramp) {
+  auto step = [&](double x) {
+    if (x <= -ramp / 2) return 0.0;
+    if (x >= ramp / 2) return 1.0;
+    return 0.5 - 0.5 * std::cos(M_PI * (x + ramp / 2) / ramp);
+  };
+  return static_cast<float>(step(t - a) * (1.0 - step(t - b)));
+}
+
+class PlantedMotion : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    head = load_head_model("t2s-head-v1");
+    const auto& names = head->expression_names();
+    auto col = [&](const std::string& n) {
+      auto it = std::find(names.begin(), names.end(), n);
+      EXPECT_NE(it, names.end()) << n;
+      return static_cast<std::size_t>(it - names.begin());
+    };
+    brow_up = col("browInnerUp");
+    blink_l = col("eyeBlinkLeft");
+    blink_r = col("eyeBlinkRight");
+    smile_l = col("mouthSmileLeft");
+    smile_r = col("mouthSmileRight");
+  }
+
+  MotionSequence blank(double seconds) {
+    auto m = MotionSequence::zeros(static_cast<std::size_t>(seconds * kFps), head->num_expressions(), kFps, head->id());
+    m.expression_names = head->expression_names();
+    return m;
+  }
+  float& expr(MotionSequence& m, std::size_t t, std::size_t c) { return m.expression[t * m.num_expressions + c]; }
+
+  static const AnnotatedEvent* find(const Annotation& a, Region r) {
+    for (const auto& e : a.events)
+      if (e.subtitle.region == r) return &e;
+    return nullptr;
+  }
+  static int count(const Annotation& a, Region r) {
+    return static_cast<int>(std::count_if(a.events.begin(), a.events.end(), [&](const auto& e) { return e.subtitle.region == r; }));
+  }
+
+  std::shared_ptr<const HeadModel> head;
+  std::size_t brow_up = 0, blink_l = 0, blink_r = 0, smile_l = 0, smile_r = 0;
+};
+
+TEST_F(PlantedMotion, BrowRaiseOfKnownStrength) {
+  for (float weight : {0.85f, 0.4f}) {
+    auto m = blank(6.0);
+    for (std::size_t t = 0; t < m.frames(); ++t) expr(m, t, brow_up) = weight * envelope(t / kFps, 2.0, 3.5, 0.3);
+    auto a = annotate_motion(*head, m, {});
+    ASSERT_EQ(count(a, Region::kEyebrows), 1) << annotation_to_json(a);
+    const auto* e = find(a, Region::kEyebrows);
+    EXPECT_EQ(e->meaning.kinds, std::vector<MotionKind>{MotionKind::kBrowRaise});
+    EXPECT_EQ(e->meaning.intensity, weight > 0.5f ? MotionIntensity::kStrongly : MotionIntensity::kSlightly)
+        << "weight " << weight << ": " << annotation_to_json(a);
+    EXPECT_NEAR(e->subtitle.start, 2.0, 0.15);
+    EXPECT_NEAR(e->subtitle.end, 3.5, 0.15);
+    EXPECT_EQ(count(a, Region::kMouth) + count(a, Region::kEyes) + count(a, Region::kNeck), 0) << annotation_to_json(a);
+  }
+}
+
+TEST_F(PlantedMotion, EyeClosureKeptBlinkDropped) {
+  auto m = blank(8.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    float w = envelope(t / kFps, 2.0, 3.0, 0.1) + envelope(t / kFps, 5.0, 5.2, 0.08);
+    expr(m, t, blink_l) = w;
+    expr(m, t, blink_r) = w;
+  }
+  auto a = annotate_motion(*head, m, {});
+  ASSERT_EQ(count(a, Region::kEyes), 1) << annotation_to_json(a);
+  const auto* e = find(a, Region::kEyes);
+  EXPECT_EQ(e->meaning.kinds, std::vector<MotionKind>{MotionKind::kEyeClose});
+  EXPECT_NEAR(e->subtitle.start, 2.0, 0.15);
+  EXPECT_NEAR(e->subtitle.end, 3.0, 0.15);
+}
+
+TEST_F(PlantedMotion, HeadTurnAndSwayKeptNodDropped) {
+  auto m = blank(16.0);
+  const float deg = static_cast<float>(M_PI / 180.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    double s = t / kFps;
+    float yaw = 25.0f * envelope(s, 2.0, 4.0, 0.3);                                      // turn to the singer's left
+    if (s >= 7.0 && s <= 10.0) yaw += 12.0f * static_cast<float>(std::sin(2 * M_PI * 2.0 * (s - 7.0)));  // sway, 2 Hz
+    float pitch = 6.0f * envelope(s, 12.0, 13.0, 0.3);                                   // small nod: dropped
+    m.neck_pose[3 * t + 0] = pitch * deg;
+    m.neck_pose[3 * t + 1] = yaw * deg;
+  }
+  auto a = annotate_motion(*head, m, {});
+  ASSERT_EQ(count(a, Region::kNeck), 2) << annotation_to_json(a);
+  std::vector<const AnnotatedEvent*> neck;
+  for (const auto& e : a.events)
+    if (e.subtitle.region == Region::kNeck) neck.push_back(&e);
+  EXPECT_EQ(neck[0]->meaning.kinds, std::vector<MotionKind>{MotionKind::kTurnLeft});
+  EXPECT_NEAR(neck[0]->subtitle.start, 2.0, 0.15);
+  EXPECT_NEAR(neck[0]->subtitle.end, 4.0, 0.15);
+  EXPECT_EQ(neck[1]->meaning.kinds, std::vector<MotionKind>{MotionKind::kSway});
+  EXPECT_NEAR(neck[1]->subtitle.start, 7.0, 0.15);
+  EXPECT_NEAR(neck[1]->subtitle.end, 10.0, 0.15);
+  // Neck pose moves no face vertex relative to the head: nothing else is annotated.
+  EXPECT_EQ(a.events.size(), 2u) << annotation_to_json(a);
+}
+
+TEST_F(PlantedMotion, SmileWhileSingingVersusClosedLips) {
+  auto m = blank(9.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    double s = t / kFps;
+    float w = 0.8f * (envelope(s, 1.0, 3.0, 0.3) + envelope(s, 5.0, 7.0, 0.3));
+    expr(m, t, smile_l) = w;
+    expr(m, t, smile_r) = w;
+    if (s > 0.8 && s < 3.2) m.jaw_pose[3 * t] = 0.12f + 0.08f * static_cast<float>(std::sin(2 * M_PI * 3.0 * s));  // singing
+  }
+  auto a = annotate_motion(*head, m, {});
+  std::vector<const AnnotatedEvent*> mouth;
+  for (const auto& e : a.events)
+    if (e.subtitle.region == Region::kMouth) mouth.push_back(&e);
+  ASSERT_EQ(mouth.size(), 2u) << annotation_to_json(a);
+  EXPECT_EQ(mouth[0]->meaning.kinds, std::vector<MotionKind>{MotionKind::kSmileSinging}) << annotation_to_json(a);
+  EXPECT_EQ(mouth[1]->meaning.kinds, std::vector<MotionKind>{MotionKind::kSmileClosed}) << annotation_to_json(a);
+  EXPECT_EQ(mouth[1]->meaning.intensity, MotionIntensity::kStrongly);
+  EXPECT_NEAR(mouth[1]->subtitle.start, 5.0, 0.15);
+  EXPECT_NEAR(mouth[1]->subtitle.end, 7.0, 0.15);
+}
+
+TEST_F(PlantedMotion, CommandOutputPassesValidatorAndFfmpeg) {
+  auto dir = test::scratch_dir("annotate-cli");
+  auto m = blank(10.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    expr(m, t, brow_up) = 0.8f * envelope(t / kFps, 1.0, 2.0, 0.3);
+    float w = envelope(t / kFps, 3.0, 4.5, 0.1);
+    expr(m, t, blink_l) = w;
+    expr(m, t, blink_r) = w;
+    m.neck_pose[3 * t + 2] = static_cast<float>(20.0 * M_PI / 180.0) * envelope(t / kFps, 2.0, 4.5, 0.3);
+  }
+  write_motion(dir / "m.npz", m);
+  auto r = test::run_think2sing("annotate " + (dir / "m.npz").string() + " -o " + (dir / "subs.srt").string() + " --json " +
+                                (dir / "events.json").string() + " --seed 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto subs = load_motion_subtitles(dir / "subs.srt");
+  EXPECT_EQ(subs.size(), 3u) << test::read_file(dir / "subs.srt");
+  ValidationRules rules;
+  rules.duration = m.duration();
+  EXPECT_TRUE(validate_subtitles(subs, rules).empty());
+  auto ff = test::run_command("ffmpeg -nostdin -v error -i " + (dir / "subs.srt").string() + " -map 0 -c:s ass -f null -");
+  EXPECT_EQ(ff.exit_code, 0) << ff.output;
+  EXPECT_EQ(ff.output, "");
+  EXPECT_NE(test::read_file(dir / "events.json").find("\"au_change\""), std::string::npos);
+  // --canonical: the same input always gives the canonical synonyms.
+  r = test::run_think2sing("annotate " + (dir / "m.npz").string() + " -o " + (dir / "canon.srt").string() + " --canonical");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto canon = test::read_file(dir / "canon.srt");
+  EXPECT_NE(canon.find("eyebrows: raise strongly"), std::string::npos) << canon;
+  EXPECT_NE(canon.find("eyes: The eyes close."), std::string::npos) << canon;
+  EXPECT_NE(canon.find("neck: The head tilts right"), std::string::npos) << canon;
+}
+
+}  // namespace
+}  // namespace t2s
