@@ -1,6 +1,11 @@
 // think2sing synth: the Festival-sung synthetic corpus with ground-truth motion.
+#include <thread>
+
 #include "commands.h"
 #include "options.h"
+#include "progress-bar.h"
+#include "think2sing/core/log.h"
+#include "think2sing/synth/corpus.h"
 
 namespace t2s::cli {
 namespace {
@@ -10,6 +15,21 @@ struct SynthOptions {
   std::uint64_t seed = 0;
   std::string output;
 };
+
+void run_synth(const SynthOptions& o) {
+  CorpusOptions c;
+  c.songs = o.songs;
+  c.singers = o.singers;
+  c.seed = o.seed;
+  c.output = o.output;
+  int threads = ui_settings().threads > 0 ? ui_settings().threads : static_cast<int>(std::thread::hardware_concurrency());
+  c.threads = std::max(1, threads);
+  ProgressBar bar("synth", "songs");
+  auto summary = synthesize_corpus(c, bar.progress());
+  bar.finish();
+  log_info("corpus {}: {} clips written, {} already present, {:.1f} min of new audio", o.output, summary.written,
+           summary.skipped, summary.seconds_of_audio / 60.0);
+}
 }  // namespace
 
 void add_synth_command(CLI::App& root, CommandRegistry& registry) {
@@ -19,7 +39,7 @@ void add_synth_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--singers", o->singers, "Number of distinct synthetic singers")->check(CLI::Range(1, 1000));
   add_seed_option(cmd, &o->seed);
   add_output_option(cmd, &o->output, "corpus directory");
-  registry.add(cmd, [o] { not_built("synth"); });
+  registry.add(cmd, [o] { run_synth(*o); });
 }
 
 }  // namespace t2s::cli

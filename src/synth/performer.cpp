@@ -1,0 +1,353 @@
+#include "think2sing/synth/performer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "think2sing/annotate/face-signals.h"
+
+namespace t2s {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Vowel openness (0..1), rounding and spreading of ARPAbet vowels.
+struct Vowel {
+  double open;
+  bool rounded;
+  bool spread;
+};
+const std::map<std::string, Vowel>& vowels() {
+  static const std::map<std::string, Vowel> v = {
+      {"aa", {1.0, false, false}}, {"ae", {0.85, false, true}}, {"ah", {0.75, false, false}}, {"ao", {0.85, true, false}},
+      {"aw", {0.9, true, false}},  {"ay", {0.9, false, false}}, {"eh", {0.6, false, true}},  {"er", {0.45, true, false}},
+      {"ey", {0.55, false, true}}, {"ih", {0.4, false, true}},  {"iy", {0.3, false, true}},  {"ow", {0.7, true, false}},
+      {"oy", {0.75, true, false}}, {"uh", {0.45, true, false}}, {"uw", {0.35, true, false}}, {"ax", {0.5, false, false}},
+  };
+  return v;
+}
+
+// A second-order critically damped follower of a target curve (natural frequency `hz`).
+std::vector<float> follow(const std::vector<float>& target, double hz, double fps) {
+  std::vector<float> out(target.size());
+  const double w = 2 * M_PI * hz;
+  const int sub = 8;
+  const double dt = 1.0 / (fps * sub);
+  double x = target.empty() ? 0.0 : target[0], v = 0.0;
+  for (std::size_t t = 0; t < target.size(); ++t) {
+    for (int k = 0; k < sub; ++k) {
+      double a = w * w * (target[t] - x) - 2 * w * v;
+      v += a * dt;
+      x += v * dt;
+    }
+    out[t] = static_cast<float>(x);
+  }
+  return out;
+}
+
+// Raised-cosine window: 0 outside [a, b], 1 inside with ramps of `ramp` seconds.
+double window(double t, double a, double b, double ramp) {
+  if (t <= a - ramp || t >= b + ramp) return 0.0;
+  if (t < a) return 0.5 - 0.5 * std::cos(M_PI * (t - (a - ramp)) / ramp);
+  if (t > b) return 0.5 + 0.5 * std::cos(M_PI * (t - b) / ramp);
+  return 1.0;
+}
+
+// eyeBlink weights that give a squint (5 mm) and a closure (2 mm) on this head, found by bisection.
+struct EyeWeights {
+  float squint = 0.5f, close = 0.8f;
+};
+EyeWeights calibrate_eyes(const HeadModel& head) {
+  static std::mutex mutex;
+  static std::map<const HeadModel*, EyeWeights> cache;
+  std::lock_guard lock(mutex);
+  if (auto it = cache.find(&head); it != cache.end()) return it->second;
+  const auto& names = head.expression_names();
+  auto idx = [&](const char* n) {
+    auto it = std::find(names.begin(), names.end(), n);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  };
+  EyeWeights w;
+  int l = idx("eyeBlinkLeft"), r = idx("eyeBlinkRight");
+  if (l >= 0 && r >= 0) {
+    std::vector<float> verts(head.num_vertices() * 3), lm(kNumLandmarks * 3), expr(head.num_expressions());
+    auto gap_mm = [&](float weight) {
+      std::fill(expr.begin(), expr.end(), 0.0f);
+      expr[l] = expr[r] = weight;
+      head.vertices(HeadPose{}, expr.data(), expr.size(), nullptr, 0, verts.data());
+      head.landmarks68(verts.data(), lm.data());
+      return eyelid_gap(lm.data()) * 1000.0f;
+    };
+    auto solve = [&](float target_mm) {
+      float lo = 0.0f, hi = 1.0f;
+      for (int it = 0; it < 24; ++it) {
+        float mid = 0.5f * (lo + hi);
+        (gap_mm(mid) > target_mm ? lo : hi) = mid;
+      }
+      return 0.5f * (lo + hi);
+    };
+    w.squint = solve(5.0f);
+    w.close = solve(1.8f);
+  }
+  cache[&head] = w;
+  return w;
+}
+
+}  // namespace
+
+double emotion_gain_db(Emotion e, const SingerProfile& s) {
+  switch (e) {
+    case Emotion::kJoyful: return 0.6 * s.dynamics_db;
+    case Emotion::kAngry: return 1.0 * s.dynamics_db;
+    case Emotion::kHopeful: return 0.3 * s.dynamics_db;
+    case Emotion::kTender: return -0.7 * s.dynamics_db;
+    case Emotion::kSad: return -0.9 * s.dynamics_db;
+    case Emotion::kNeutral: return 0.0;
+  }
+  return 0.0;
+}
+
+MotionSequence perform(const Score& score, const ScoreTiming& timing, const std::vector<float>& vocal, int sr,
+                       const SingerProfile& singer, const HeadModel& head, std::mt19937_64& rng, float fps) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const std::size_t n = static_cast<std::size_t>(std::ceil(timing.duration * fps));
+  const double ex = singer.expressiveness;
+  auto frame_time = [fps](std::size_t t) { return static_cast<double>(t) / fps; };
+  auto frames_of = [&](double a, double b) {
+    std::size_t fa = static_cast<std::size_t>(std::max(0.0, std::floor(a * fps)));
+    std::size_t fb = static_cast<std::size_t>(std::clamp(std::ceil(b * fps), 0.0, static_cast<double>(n)));
+    return std::make_pair(std::min(fa, n), fb);
+  };
+
+  // Loudness per frame from the vocal: RMS dB, normalised to the top 30 dB of the song.
+  std::vector<float> loud(n, 0.0f);
+  {
+    const std::size_t hop = static_cast<std::size_t>(sr / fps);
+    double max_db = -200.0;
+    std::vector<double> db(n, -200.0);
+    for (std::size_t t = 0; t < n; ++t) {
+      double s = 0.0;
+      std::size_t c = 0;
+      for (std::size_t i = t * hop; i < std::min(vocal.size(), (t + 1) * hop); ++i, ++c) s += vocal[i] * vocal[i];
+      if (c) db[t] = 10.0 * std::log10(s / c + 1e-12);
+      max_db = std::max(max_db, db[t]);
+    }
+    for (std::size_t t = 0; t < n; ++t) loud[t] = static_cast<float>(std::clamp((db[t] - (max_db - 30.0)) / 30.0, 0.0, 1.0));
+  }
+  auto mean_loud = [&](double a, double b) {
+    auto [fa, fb] = frames_of(a, b);
+    double s = 0.0;
+    for (std::size_t t = fa; t < fb; ++t) s += loud[t];
+    return fb > fa ? s / (fb - fa) : 0.0;
+  };
+
+  // Target channels by ARKit name (missing names in a head are simply not driven).
+  const auto& names = head.expression_names();
+  std::map<std::string, std::vector<float>> target;
+  auto ch = [&](const std::string& name) -> std::vector<float>* {
+    if (std::find(names.begin(), names.end(), name) == names.end()) return nullptr;
+    auto& v = target[name];
+    if (v.empty()) v.assign(n, 0.0f);
+    return &v;
+  };
+  // Raise a channel to at least `value` over [a, b] with ramps (max-combining keeps events clean).
+  auto hold = [&](const std::string& name, double a, double b, double value, double ramp) {
+    auto* c = ch(name);
+    if (!c || value <= 0) return;
+    auto [fa, fb] = frames_of(a - ramp, b + ramp);
+    for (std::size_t t = fa; t < fb; ++t) {
+      (*c)[t] = std::max((*c)[t], static_cast<float>(value * window(frame_time(t), a, b, ramp)));
+    }
+  };
+  auto hold_pair = [&](const std::string& stem, double a, double b, double value, double ramp) {
+    hold(stem + "Left", a, b, value, ramp);
+    hold(stem + "Right", a, b, value, ramp);
+  };
+  std::vector<float> jaw(n, 0.0f);
+  std::vector<float> pitch(n, 0.0f), yaw(n, 0.0f), roll(n, 0.0f);  // held head targets, degrees
+  auto hold_head = [&](std::vector<float>& axis, double a, double b, double degrees, double ramp) {
+    auto [fa, fb] = frames_of(a - ramp, b + ramp);
+    for (std::size_t t = fa; t < fb; ++t) axis[t] += static_cast<float>(degrees * window(frame_time(t), a, b, ramp));
+  };
+
+  // --- Mouth: vowels, consonants, loudness, with anticipation.
+  const auto& notes = timing.notes;
+  for (std::size_t k = 0; k < notes.size(); ++k) {
+    const auto& note = notes[k];
+    const auto& syl = score.lines[note.line].words[note.word].syllables[note.syllable];
+    Vowel v{0.5, false, false};
+    for (const auto& p : syl.phones) {
+      auto it = vowels().find(p);
+      if (it != vowels().end()) {
+        v = it->second;
+        break;
+      }
+    }
+    const double a = note.start - 0.06, b = note.end - 0.05;
+    const double l = mean_loud(note.start, note.end);
+    const double open = v.open * (0.05 + 0.17 * l) * (0.8 + 0.3 * ex);
+    auto [fa, fb] = frames_of(a, b);
+    for (std::size_t t = fa; t < fb; ++t) jaw[t] = std::max(jaw[t], static_cast<float>(open));
+    if (v.rounded) {
+      hold("mouthFunnel", a, b, 0.45 * v.open * ex, 0.06);
+      hold("mouthPucker", a, b, 0.3 * ex, 0.06);
+    }
+    if (v.spread) hold_pair("mouthStretch", a, b, 0.3 * ex, 0.06);
+    hold_pair("mouthLowerDown", a, b, 0.35 * l * v.open, 0.06);
+    if (!syl.phones.empty()) {
+      const std::string& first = syl.phones.front();
+      if (first == "m" || first == "b" || first == "p") {
+        // Lips meet just before the note: close and press, jaw nearly shut.
+        auto [ca, cb] = frames_of(note.start - 0.09, note.start + 0.01);
+        for (std::size_t t = ca; t < cb; ++t) jaw[t] = std::min(jaw[t], 0.01f);
+        hold("mouthClose", note.start - 0.08, note.start, 0.5, 0.03);
+        hold_pair("mouthPress", note.start - 0.08, note.start, 0.4, 0.03);
+      } else if (first == "f" || first == "v") {
+        hold("mouthRollLower", note.start - 0.08, note.start + 0.02, 0.4, 0.03);
+      }
+    }
+  }
+
+  // --- Lines: emotion-driven smiles, frowns and brows; pitch leaps and climaxes; eyes; head.
+  const EyeWeights eyes = calibrate_eyes(head);
+  const double beat = score.beat_seconds();
+  for (std::size_t li = 0; li < score.lines.size(); ++li) {
+    const auto& line = score.lines[li];
+    double ls = 1e9, le = 0.0;
+    int peak_midi = -1;
+    for (const auto& note : notes) {
+      if (note.line != static_cast<int>(li)) continue;
+      ls = std::min(ls, note.start);
+      le = std::max(le, note.end);
+      peak_midi = std::max(peak_midi, note.midi);
+    }
+    if (peak_midi < 0) continue;
+    const Emotion e = line.emotion;
+    const double vary = 0.8 + 0.4 * u(rng);
+    double smile = singer.smile_bias, frown = 0.0;
+    switch (e) {
+      case Emotion::kJoyful: smile += 0.75; break;
+      case Emotion::kHopeful: smile += 0.5; break;
+      case Emotion::kTender: smile += 0.4; break;
+      case Emotion::kNeutral: smile += 0.05; break;
+      case Emotion::kSad: frown = 0.55; smile = 0.0; break;
+      case Emotion::kAngry: frown = 0.4; smile = 0.0; break;
+    }
+    hold_pair("mouthSmile", ls - 0.3, le + 0.3, std::clamp(smile * vary * ex, 0.0, 1.0), 0.4);
+    hold_pair("cheekSquint", ls - 0.3, le + 0.3, 0.3 * std::clamp(smile * vary, 0.0, 1.0), 0.4);
+    hold_pair("mouthFrown", ls - 0.2, le + 0.3, frown * vary * ex, 0.4);
+    if (e == Emotion::kSad) {
+      hold("browInnerUp", ls, le, 0.45 * vary * ex, 0.4);
+    } else if (e == Emotion::kAngry) {
+      hold_pair("browDown", ls, le, 0.75 * vary * ex, 0.35);
+      hold_pair("noseSneer", ls, le, 0.3 * vary, 0.35);
+    } else if (e == Emotion::kTender) {
+      hold("browInnerUp", ls, le, 0.25 * vary * ex, 0.4);
+    }
+    // A closed-lips smile after joyful/tender lines that are followed by a long enough breath.
+    if ((e == Emotion::kJoyful || e == Emotion::kTender) && u(rng) < 0.5) {
+      hold_pair("mouthSmile", le, le + line.rest_after * beat + 0.2, 0.6 * ex, 0.25);
+    }
+
+    const double emph = (e == Emotion::kJoyful || e == Emotion::kAngry || e == Emotion::kHopeful) ? 1.25 : 0.8;
+    int prev_midi = -1;
+    for (const auto& note : notes) {
+      if (note.line != static_cast<int>(li)) continue;
+      const double dur = note.end - note.start, l = mean_loud(note.start, note.end);
+      // Brows up on upward leaps; stronger for bigger leaps and emphatic lines.
+      if (prev_midi >= 0 && note.midi - prev_midi >= 4 && e != Emotion::kAngry) {
+        double amp = std::min(0.95, (0.3 + 0.07 * (note.midi - prev_midi - 4)) * emph * ex);
+        hold("browInnerUp", note.start - 0.1, std::max(note.end, note.start + 0.4), amp, 0.15);
+        hold_pair("browOuterUp", note.start - 0.1, std::max(note.end, note.start + 0.4), amp * 0.8, 0.15);
+      }
+      prev_midi = note.midi;
+      const bool climax = note.midi >= peak_midi - 1 && l > 0.75 && dur >= 0.45;
+      if (climax) {
+        hold_pair("eyeWide", note.start - 0.05, note.end, 0.75 * ex, 0.12);
+        hold("browInnerUp", note.start - 0.05, note.end, 0.4 * emph * ex, 0.15);
+        if ((e == Emotion::kJoyful || e == Emotion::kHopeful) && dur >= 0.6) hold_head(pitch, note.start, note.end, -12.0 * ex, 0.3);
+      } else if (dur >= 0.8 && l < 0.6) {
+        // Soft sustained note: squint, or close the eyes on tender/sad lines.
+        bool close = (e == Emotion::kTender || e == Emotion::kSad) && dur >= 1.0 && u(rng) < 0.6;
+        // Lid weights calibrated on this head to a 5 mm (squint) or 1.8 mm (closed) gap.
+        hold_pair("eyeBlink", note.start + 0.08, note.end, close ? eyes.close : eyes.squint, 0.1);
+      }
+    }
+    // Head: a turn held over the line, or a tilt at the phrase end; angry lines sometimes drop.
+    if (u(rng) < singer.turn_tendency) {
+      double deg = (12.0 + 13.0 * u(rng)) * (u(rng) < 0.5 ? -1.0 : 1.0);
+      hold_head(yaw, ls + 0.2, le, deg, 0.45);
+    }
+    if (u(rng) < 0.45) {
+      double deg = (11.0 + 6.0 * u(rng)) * (u(rng) < 0.5 ? -1.0 : 1.0);
+      hold_head(roll, std::max(ls, le - 1.3), le + 0.4, deg, 0.35);
+    }
+    if (e == Emotion::kAngry && u(rng) < 0.5) hold_head(pitch, ls + 0.3, le, 12.0 + 4.0 * u(rng), 0.35);
+  }
+
+  // Natural blinks (Poisson), skipped while the eyes are already narrowed.
+  {
+    auto* bl = ch("eyeBlinkLeft");
+    double t = 0.5 + u(rng) * 2.0;
+    while (t < timing.duration - 0.3) {
+      std::size_t f = static_cast<std::size_t>(t * fps);
+      if (!bl || f >= n || (*bl)[f] < 0.05f) hold_pair("eyeBlink", t, t + 0.06 + 0.06 * u(rng), 1.0, 0.05);
+      t += -std::log(1.0 - u(rng)) * 60.0 / singer.blink_rate + 0.3;
+    }
+  }
+
+  MotionSequence m = MotionSequence::zeros(n, head.num_expressions(), fps, head.id());
+  m.expression_names = names;
+  // Expression channels: smoothed targets. Fast for lips and lids, slower for brows and smiles.
+  for (auto& [name, curve] : target) {
+    double hz = 4.0;
+    if (name.rfind("eyeBlink", 0) == 0) hz = 9.0;
+    else if (name.rfind("mouthSmile", 0) == 0 || name.rfind("mouthFrown", 0) == 0 || name.rfind("cheek", 0) == 0) hz = 1.6;
+    else if (name.rfind("brow", 0) == 0) hz = 2.5;
+    else if (name.rfind("mouth", 0) == 0) hz = 6.0;
+    auto smooth = follow(curve, hz, fps);
+    std::size_t col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+    for (std::size_t t = 0; t < n; ++t) m.expression[t * m.num_expressions + col] = std::clamp(smooth[t], 0.0f, 1.0f);
+  }
+  auto jaw_s = follow(jaw, 6.0, fps);
+  for (std::size_t t = 0; t < n; ++t) m.jaw_pose[3 * t] = std::max(0.0f, jaw_s[t]);
+
+  // Head: held targets smoothed, plus beat-locked nods/sways (extremes, hence speed minima, on
+  // the beats: a*cos(pi*t/beat) has zero velocity at every beat) and slow idle noise.
+  auto pitch_s = follow(pitch, 1.8, fps), yaw_s = follow(yaw, 1.5, fps), roll_s = follow(roll, 1.5, fps);
+  std::vector<double> sway_env(n, 0.0), nod_env(n, 0.0);
+  for (std::size_t li = 0; li < score.lines.size(); ++li) {
+    double ls = 1e9, le = 0.0;
+    for (const auto& note : notes)
+      if (note.line == static_cast<int>(li)) ls = std::min(ls, note.start), le = std::max(le, note.end);
+    if (le <= 0) continue;
+    const Emotion e = score.lines[li].emotion;
+    const double arousal = (e == Emotion::kJoyful || e == Emotion::kAngry) ? 1.3 : (e == Emotion::kSad ? 0.6 : 1.0);
+    const bool sways = u(rng) < singer.sway_tendency * (e == Emotion::kAngry ? 0.3 : 1.0);
+    for (std::size_t t = 0; t < n; ++t) {
+      double w = window(frame_time(t), ls, le, 0.5);
+      nod_env[t] = std::max(nod_env[t], arousal * w);
+      if (sways) sway_env[t] = std::max(sway_env[t], w);
+    }
+  }
+  double nx = 0, ny = 0, nz = 0;
+  const double k = std::exp(-1.0 / (0.8 * fps));
+  for (std::size_t t = 0; t < n; ++t) {
+    double s = frame_time(t);
+    double osc = std::cos(M_PI * s / beat);
+    nx = k * nx + (1 - k) * gauss(rng) * 4.0;
+    ny = k * ny + (1 - k) * gauss(rng) * 4.0;
+    nz = k * nz + (1 - k) * gauss(rng) * 4.0;
+    double p = pitch_s[t] + singer.nod_degrees * (0.4 + 0.6 * nod_env[t]) * osc + nx;
+    double y = yaw_s[t] + singer.sway_degrees * sway_env[t] * osc + ny;
+    double r = roll_s[t] + 0.25 * singer.sway_degrees * sway_env[t] * osc + nz;
+    m.neck_pose[3 * t + 0] = static_cast<float>(p * kDeg);
+    m.neck_pose[3 * t + 1] = static_cast<float>(y * kDeg);
+    m.neck_pose[3 * t + 2] = static_cast<float>(r * kDeg);
+  }
+  return m;
+}
+
+}  // namespace t2s

@@ -1,0 +1,202 @@
+// Issue acceptance for the synthetic corpus and the dataset builder: `synth --songs 12`, then
+// `dataset build`, then `dataset stats`, on real Festival audio.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "think2sing/audio/frame-features.h"
+#include "think2sing/dataset/clip-record.h"
+#include "think2sing/dataset/dataset-index.h"
+#include "think2sing/eval/beat-alignment.h"
+#include "think2sing/head/head-model.h"
+#include "think2sing/io/text-file.h"
+#include "think2sing/motion/motion-file.h"
+#include "test-support.h"
+
+namespace t2s {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ctest runs every test in its own process, possibly in parallel: the corpus is made once under
+// an exclusive file lock and reused while the binary that made it is unchanged.
+class Corpus : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root = fs::path(T2S_TEST_WORK) / "corpus-integration";
+    fs::create_directories(root.parent_path());
+    const std::string stamp = std::to_string(fs::last_write_time(T2S_BINARY).time_since_epoch().count());
+    int lock = ::open((root.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+    ::flock(lock, LOCK_EX);
+    if (!fs::exists(root / "done") || test::read_file(root / "done") != stamp) {
+      fs::remove_all(root);
+      fs::create_directories(root);
+      for (const std::string& args : {"synth --songs 12 --seed 5 -o " + (root / "corpus").string(),
+                                      "dataset build " + (root / "corpus").string() + " -o " + (root / "data").string(),
+                                      "dataset stats " + (root / "data").string() + " -o " + (root / "stats").string()}) {
+        auto r = test::run_think2sing("-q " + args);
+        if (r.exit_code != 0) {
+          setup_error = "think2sing " + args + " failed: " + r.output;
+          break;
+        }
+      }
+      if (setup_error.empty()) test::write_file(root / "done", stamp);
+    }
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
+    if (setup_error.empty()) stats = nlohmann::json::parse(test::read_file(root / "stats" / "stats.json"));
+  }
+  void SetUp() override { ASSERT_TRUE(setup_error.empty()) << setup_error; }
+  static fs::path root;
+  static nlohmann::json stats;
+  static std::string setup_error;
+};
+fs::path Corpus::root;
+nlohmann::json Corpus::stats;
+std::string Corpus::setup_error;
+
+TEST_F(Corpus, StatsShowTheCoverageThePaperNeeds) {
+  EXPECT_EQ(stats["clips"].get<int>(), 12);
+  EXPECT_GE(stats["singers"].get<int>(), 8);
+  for (const char* region : {"eyebrows", "eyes", "mouth", "neck"}) {
+    EXPECT_GT(stats["subtitles_per_region"][region].get<int>(), 0) << region;
+  }
+  const auto& m = stats["subtitles_per_meaning"];
+  auto has_prefix = [&](const std::string& prefix) {
+    for (auto it = m.begin(); it != m.end(); ++it)
+      if (it.key().rfind(prefix, 0) == 0 && it.value().get<int>() > 0) return true;
+    return false;
+  };
+  EXPECT_TRUE(has_prefix("eyebrows:") && (has_prefix("eyebrows:brow_raise:slightly") || has_prefix("eyebrows:brow_lower:slightly")))
+      << m.dump();
+  EXPECT_TRUE(has_prefix("eyebrows:brow_raise:strongly") || has_prefix("eyebrows:brow_lower:strongly")) << m.dump();
+  EXPECT_TRUE(has_prefix("mouth:smile_singing:slightly") || has_prefix("mouth:smile_closed:slightly") || has_prefix("mouth:frown:slightly"))
+      << m.dump();
+  EXPECT_TRUE(has_prefix("mouth:smile_singing:strongly") || has_prefix("mouth:smile_closed:strongly") || has_prefix("mouth:frown:strongly"))
+      << m.dump();
+  EXPECT_TRUE(has_prefix("eyes:eye_widen")) << m.dump();
+  EXPECT_TRUE(has_prefix("eyes:eye_squint")) << m.dump();
+  EXPECT_TRUE(has_prefix("eyes:eye_close")) << m.dump();
+  int neck_meanings = 0;
+  for (auto it = m.begin(); it != m.end(); ++it) neck_meanings += it.key().rfind("neck:", 0) == 0;
+  EXPECT_GE(neck_meanings, 3) << m.dump();
+  EXPECT_LT(stats["silence_rate"].get<double>(), 0.10);
+  EXPECT_GE(stats["test_clips"].get<int>(), 1);
+  EXPECT_TRUE(fs::exists(root / "stats" / "subtitles.svg"));
+  EXPECT_TRUE(fs::exists(root / "stats" / "displacement.svg"));
+}
+
+TEST_F(Corpus, SameSeedGivesByteIdenticalFiles) {
+  auto again = test::scratch_dir("corpus-again");
+  auto r = test::run_think2sing("-q synth --songs 2 --seed 5 -o " + again.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* clip : {"song-0000", "song-0001"}) {
+    for (const char* file : {"motion.npz", "lyrics.lrc"}) {
+      EXPECT_EQ(test::read_file(root / "corpus" / clip / file), test::read_file(again / clip / file)) << clip << "/" << file;
+    }
+  }
+  // A different seed gives a different corpus.
+  auto other = test::scratch_dir("corpus-other");
+  r = test::run_think2sing("-q synth --songs 1 --seed 6 -o " + other.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(test::read_file(root / "corpus/song-0000/lyrics.lrc"), test::read_file(other / "song-0000/lyrics.lrc"));
+}
+
+TEST_F(Corpus, TheAudioReallyIsSung) {
+  // Median |f0 - note| over each line's voiced frames, against the score's notes.
+  int lines = 0, good = 0;
+  for (const auto& e : fs::directory_iterator(root / "corpus")) {
+    if (!e.is_directory() || e.path().filename().string()[0] == '.') continue;
+    auto meta = nlohmann::json::parse(read_text_file(e.path() / "meta.json"));
+    auto features = read_frame_features(root / "data" / "clips" / e.path().filename() / "features.t2sf");
+    std::map<int, std::vector<double>> err;
+    for (const auto& n : meta["notes"]) {
+      double a = n[0].get<double>(), b = n[1].get<double>();
+      int midi = n[2].get<int>(), line = n[3].get<int>();
+      for (std::size_t k = static_cast<std::size_t>(std::ceil(a * features.fps)); k < features.frames() && k / features.fps < b; ++k) {
+        if (features.f0_hz[k] <= 0) continue;
+        err[line].push_back(std::abs(69.0 + 12.0 * std::log2(features.f0_hz[k] / 440.0) - midi));
+      }
+    }
+    for (auto& [line, v] : err) {
+      ++lines;
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+      double med = v[v.size() / 2];
+      good += med < 1.0;
+      EXPECT_LT(med, 1.0) << e.path().filename() << " line " << line;
+    }
+  }
+  EXPECT_GT(lines, 50);
+}
+
+TEST_F(Corpus, LyricEmotionDrivesTheFaceAndHeadFollowsTheBeat) {
+  auto head = load_head_model("t2s-head-v1");
+  const auto& names = head->expression_names();
+  const auto sl = static_cast<std::size_t>(std::find(names.begin(), names.end(), "mouthSmileLeft") - names.begin());
+  const auto sr = static_cast<std::size_t>(std::find(names.begin(), names.end(), "mouthSmileRight") - names.begin());
+  double joy = 0, joy_n = 0, sad = 0, sad_n = 0, ba = 0, ba_shuffled = 0;
+  int clips = 0;
+  std::mt19937_64 rng(1);
+  for (const auto& name : dataset_clips(root / "data", "train")) {
+    auto record = read_clip_record(root / "data" / "clips" / name / "record.json");
+    auto meta = nlohmann::json::parse(read_text_file(root / "corpus" / name / "meta.json"));
+    auto m = read_motion(root / "corpus" / name / "motion.npz");
+    for (const auto& l : meta["lines"]) {
+      const std::string emo = l["emotion"];
+      for (std::size_t t = static_cast<std::size_t>(l["start"].get<double>() * m.fps); t < m.frames() && t < l["end"].get<double>() * m.fps; ++t) {
+        double s = 0.5 * (m.expression[t * m.num_expressions + sl] + m.expression[t * m.num_expressions + sr]);
+        if (emo == "joyful") joy += s, joy_n += 1;
+        if (emo == "sad") sad += s, sad_n += 1;
+      }
+    }
+    // Beat alignment of the ground truth against the mix's tracked beats, and a control with
+    // the music beats shifted by random fractions of a beat period.
+    auto lm = head->sequence_landmarks(m, {});
+    auto beats = motion_beat_frames(lm, m.frames());
+    ba += beat_alignment(beats, record.beats, m.fps);
+    double period = record.tempo_bpm > 0 ? 60.0 / record.tempo_bpm : 0.5;
+    double control = 0;
+    for (int k = 0; k < 10; ++k) {
+      double shift = std::uniform_real_distribution<double>(0.25, 0.75)(rng) * period;
+      std::vector<double> shifted;
+      for (double b : record.beats) shifted.push_back(b + shift);
+      control += beat_alignment(beats, shifted, m.fps) / 10.0;
+    }
+    ba_shuffled += control;
+    ++clips;
+  }
+  ASSERT_GT(joy_n, 0);
+  ASSERT_GT(sad_n, 0);
+  EXPECT_GE(joy / joy_n, 2.0 * (sad / sad_n)) << "joyful " << joy / joy_n << " sad " << sad / sad_n;
+  EXPECT_GT(ba / clips, ba_shuffled / clips) << "GT BA " << ba / clips << " vs shifted control " << ba_shuffled / clips;
+  std::printf("[ metrics  ] mouthSmile joyful %.3f sad %.3f; BA GT %.4f vs shifted %.4f over %d clips\n", joy / joy_n, sad / sad_n,
+              ba / clips, ba_shuffled / clips, clips);
+}
+
+TEST_F(Corpus, RebuildSkipsFinishedClipsAndShardsMerge) {
+  auto r = test::run_think2sing("dataset build " + (root / "corpus").string() + " -o " + (root / "data").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 clips processed, 12 already done"), std::string::npos) << r.output;
+  for (int i = 0; i < 2; ++i) {
+    r = test::run_think2sing("-q dataset build " + (root / "corpus").string() + " --shard " + std::to_string(i) + "/2 -o " +
+                             (root / ("shard" + std::to_string(i))).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_EQ(read_clip_records(root / "shard0").size(), 6u);
+  r = test::run_think2sing("-q dataset merge " + (root / "shard0").string() + " " + (root / "shard1").string() + " -o " +
+                           (root / "merged").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(dataset_clips(root / "merged", "train"), dataset_clips(root / "data", "train"));
+  EXPECT_EQ(dataset_clips(root / "merged", "test"), dataset_clips(root / "data", "test"));
+}
+
+}  // namespace
+}  // namespace t2s
