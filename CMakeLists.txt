@@ -22,16 +22,19 @@ find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Torch REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # ---- the library: one folder per pipeline stage under src/ ----
 # Sources that need libtorch live in folders listed in T2S_TORCH_STAGES and are
 # built into a separate library so that the rest compiles fast.
-set(T2S_STAGES core io lyrics subtitles motion audio)
+set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval)
 set(T2S_TORCH_STAGES runtime)
 # Development aid: leave stages out of a build (e.g. one being rewritten): -DT2S_EXCLUDE_STAGES=audio
 set(T2S_EXCLUDE_STAGES "" CACHE STRING "Stages (src/ and tests/ folders) to leave out of this build")
@@ -49,7 +52,8 @@ target_compile_definitions(think2sing_lib PUBLIC
   THINK2SING_VERSION="${PROJECT_VERSION}"
   THINK2SING_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(think2sing_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
-  PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F)
+  PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F Eigen3::Eigen SQLite::SQLite3
+  PkgConfig::HTTPLIB)
 
 set(T2S_TORCH_SOURCES)
 foreach(stage ${T2S_TORCH_STAGES})

@@ -72,10 +72,13 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  bool ok = static_cast<bool>(out_);
-  out_.close();
-  ok = ok && !out_.fail();
+  bool ok = true;
+  if (out_.is_open()) {
+    out_.flush();
+    ok = static_cast<bool>(out_);
+    out_.close();
+    ok = ok && !out_.fail();
+  }
   if (ok) {
     int fd = ::open(temp_.c_str(), O_RDONLY);
     if (fd >= 0) {

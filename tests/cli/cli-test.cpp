@@ -83,11 +83,11 @@ TEST(Cli, UserErrorsPrintOneErrorLineAndExit2) {
     EXPECT_EQ(r.signal, 0);
     EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << r.output;
   };
-  auto r = test::run_think2sing("synth --songs 2 -o " + (dir / "corpus").string());
+  auto r = test::run_think2sing("serve --workspace " + (dir / "ws").string());
   one_error_line(r);
   EXPECT_NE(r.output.find("not built yet"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "corpus"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws"));
   one_error_line(test::run_think2sing("no-such-command"));
   one_error_line(test::run_think2sing("serve --port 99999"));
   one_error_line(test::run_think2sing("animate " + (dir / "missing.wav").string() + " -o out"));
