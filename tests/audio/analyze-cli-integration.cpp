@@ -1,6 +1,8 @@
 // `think2sing analyze` end to end: the real binary on a Festival-sung song.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,10 +18,19 @@ using namespace t2s::test_songs;
 
 namespace {
 
+// One folder per process: ctest runs these tests in parallel processes that would otherwise
+// overwrite each other's rendered songs. Removed when the process ends.
 fs::path work_dir() {
-  const fs::path dir = fs::path(T2S_TEST_WORK) / "analyze-cli";
-  fs::create_directories(dir);
-  return dir;
+  struct Dir {
+    fs::path path = fs::path(T2S_TEST_WORK) / ("analyze-cli-" + std::to_string(::getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static Dir dir;
+  return dir.path;
 }
 
 // Runs the binary; returns the exit status, stderr in `err`.

@@ -4,6 +4,8 @@
 // lines and descriptors across file formats, sample rates and channel counts.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -22,10 +24,19 @@ using namespace t2s::test_songs;
 
 namespace {
 
+// One folder per process: ctest runs these tests in parallel processes that would otherwise
+// overwrite each other's rendered songs. Removed when the process ends.
 fs::path work_dir() {
-  const fs::path dir = fs::path(T2S_TEST_WORK) / "festival";
-  fs::create_directories(dir);
-  return dir;
+  struct Dir {
+    fs::path path = fs::path(T2S_TEST_WORK) / ("festival-" + std::to_string(::getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static Dir dir;
+  return dir.path;
 }
 
 bool have_festival() { return shell("command -v text2wave"); }

@@ -2,6 +2,7 @@
 // Test inputs rendered at test time: songs sung by Festival (`text2wave -mode singing`) from
 // scores whose notes, line starts and syllables are the ground truth, and synthetic click tracks.
 #include <sndfile.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -110,19 +111,26 @@ inline std::string score_xml(const Score& score) {
 }
 
 // Renders the score with Festival into `dir/NAME.wav` (once per process and score).
+// ctest runs tests in parallel processes that share `dir`: each renders under its own temporary
+// names and renames onto the final ones, so a reader never sees a half-written file.
 inline std::filesystem::path render_score(const Score& score, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
+  const std::string tag = ".tmp-" + std::to_string(::getpid());
   const auto xml = dir / (score.name + ".xml");
   const auto wav = dir / (score.name + ".wav");
+  const auto xml_tmp = dir / (score.name + tag + ".xml");
+  const auto wav_tmp = dir / (score.name + tag + ".wav");
   {
-    FILE* f = std::fopen(xml.c_str(), "w");
+    FILE* f = std::fopen(xml_tmp.c_str(), "w");
     if (!f) return {};
     const std::string text = score_xml(score);
     std::fwrite(text.data(), 1, text.size(), f);
     std::fclose(f);
   }
-  const std::string cmd = "text2wave -mode singing '" + xml.string() + "' -o '" + wav.string() + "' 2>/dev/null";
+  const std::string cmd = "text2wave -mode singing '" + xml_tmp.string() + "' -o '" + wav_tmp.string() + "' 2>/dev/null";
   if (std::system(cmd.c_str()) != 0) return {};
+  std::filesystem::rename(xml_tmp, xml);
+  std::filesystem::rename(wav_tmp, wav);
   return wav;
 }
 
