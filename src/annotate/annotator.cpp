@@ -10,50 +10,18 @@
 
 #include "event-detectors.h"
 #include "think2sing/annotate/face-signals.h"
+#include "think2sing/motion/rotation.h"
 
 namespace t2s {
 namespace {
-
-using Mat3 = std::array<double, 9>;
-
-Mat3 rodrigues(const float* r) {
-  double x = r[0], y = r[1], z = r[2];
-  double th = std::sqrt(x * x + y * y + z * z);
-  Mat3 m{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  if (th < 1e-12) return m;
-  x /= th, y /= th, z /= th;
-  double c = std::cos(th), s = std::sin(th), C = 1 - c;
-  m = {c + x * x * C,     x * y * C - z * s, x * z * C + y * s,
-       y * x * C + z * s, c + y * y * C,     y * z * C - x * s,
-       z * x * C - y * s, z * y * C + x * s, c + z * z * C};
-  return m;
-}
-
-Mat3 mul(const Mat3& a, const Mat3& b) {
-  Mat3 m{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) m[3 * i + j] += a[3 * i + k] * b[3 * k + j];
-  return m;
-}
-
-// Rotation vector (axis * angle) of a rotation matrix.
-std::array<double, 3> rotation_log(const Mat3& m) {
-  double cos_th = std::clamp((m[0] + m[4] + m[8] - 1.0) * 0.5, -1.0, 1.0);
-  double th = std::acos(cos_th);
-  std::array<double, 3> w = {m[7] - m[5], m[2] - m[6], m[3] - m[1]};
-  double s = std::sin(th);
-  if (s < 1e-9) return {0, 0, 0};  // identity (a half-turn cannot occur in a head pose)
-  for (auto& v : w) v *= th / (2.0 * s);
-  return w;
-}
 
 // Head rotation in degrees per frame: the rotation vector of R(global) * R(neck).
 std::vector<float> head_rotation_degrees(const MotionSequence& m) {
   const std::size_t n = m.frames();
   std::vector<float> out(n * 3);
   for (std::size_t t = 0; t < n; ++t) {
-    auto w = rotation_log(mul(rodrigues(&m.global_pose[3 * t]), rodrigues(&m.neck_pose[3 * t])));
+    auto w = compose_axis_angle({m.global_pose[3 * t], m.global_pose[3 * t + 1], m.global_pose[3 * t + 2]},
+                                {m.neck_pose[3 * t], m.neck_pose[3 * t + 1], m.neck_pose[3 * t + 2]});
     for (int k = 0; k < 3; ++k) out[3 * t + k] = static_cast<float>(w[k] * 180.0 / M_PI);
   }
   return out;

@@ -12,6 +12,7 @@
 #include "think2sing/io/npz.h"
 #include "think2sing/io/text-file.h"
 #include "think2sing/motion/motion-file.h"
+#include "think2sing/motion/rotation.h"
 
 namespace t2s {
 namespace fs = std::filesystem;
@@ -59,26 +60,6 @@ std::vector<float> rows(const NpyArray& a, std::size_t* t, std::size_t* c, const
     throw InputError(ctx, "expected a [T, C] array");
   }
   return a.to_float(ctx);
-}
-
-using Mat3 = std::array<double, 9>;
-Mat3 rodrigues(const float* r) {
-  double x = r[0], y = r[1], z = r[2], th = std::sqrt(x * x + y * y + z * z);
-  if (th < 1e-12) return {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  x /= th, y /= th, z /= th;
-  double c = std::cos(th), s = std::sin(th), C = 1 - c;
-  return {c + x * x * C, x * y * C - z * s, x * z * C + y * s, y * x * C + z * s, c + y * y * C,
-          y * z * C - x * s, z * x * C - y * s, z * y * C + x * s, c + z * z * C};
-}
-std::array<float, 3> compose(const float* a, const float* b) {
-  Mat3 A = rodrigues(a), B = rodrigues(b), m{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) m[3 * i + j] += A[3 * i + k] * B[3 * k + j];
-  double th = std::acos(std::clamp((m[0] + m[4] + m[8] - 1.0) * 0.5, -1.0, 1.0)), s = std::sin(th);
-  if (s < 1e-9) return {0, 0, 0};
-  double f = th / (2 * s);
-  return {static_cast<float>((m[7] - m[5]) * f), static_cast<float>((m[2] - m[6]) * f), static_cast<float>((m[3] - m[1]) * f)};
 }
 
 // exp [T, E] + pose [T, 6] (global + jaw) -> motion.
@@ -149,7 +130,7 @@ MotionSequence import_smplx(const fs::path& clip, double fps) {
   m.expression = exp;
   for (std::size_t i = 0; i < t; ++i) {
     const float* p = &poses[i * pc];
-    auto neck = compose(p + 36, p + 45);
+    auto neck = compose_axis_angle({p[36], p[37], p[38]}, {p[45], p[46], p[47]});
     for (int k = 0; k < 3; ++k) {
       m.global_pose[3 * i + k] = p[k];
       m.jaw_pose[3 * i + k] = p[66 + k];

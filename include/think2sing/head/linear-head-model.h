@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "think2sing/head/head-model.h"
+#include "think2sing/motion/rotation.h"
 
 namespace t2s {
 
@@ -93,7 +94,5 @@ class LinearHeadModel final : public HeadModel {
   std::vector<float> skin_weight_;
 };
 
-// Axis-angle (radians) -> row-major 3x3 rotation matrix (Rodrigues' formula).
-std::array<float, 9> rodrigues(const std::array<float, 3>& axis_angle);
 
 }  // namespace t2s
