@@ -61,18 +61,10 @@ const std::vector<NeckPhrase>& neck_phrases() {
   return p;
 }
 
+// Lowercase, single spaces, no final period: the form descriptions are compared in.
 std::string normalise(std::string_view s) {
-  std::string out;
-  bool space = false;
-  for (char c : trim(s)) {
-    if (c == ' ' || c == '\t') {
-      space = true;
-      continue;
-    }
-    if (space && !out.empty()) out += ' ';
-    space = false;
-    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
+  std::string out = collapse_whitespace(s);
+  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   while (!out.empty() && (out.back() == '.' || out.back() == '!')) out.pop_back();
   return out;
 }

@@ -44,20 +44,6 @@ bool is_tag_key(std::string_view key) {
   return std::all_of(key.begin(), key.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '#'; });
 }
 
-std::string collapse_spaces(std::string_view s) {
-  std::string out;
-  bool space = false;
-  for (char c : trim(s)) {
-    if (c == ' ' || c == '\t') {
-      space = true;
-      continue;
-    }
-    if (space && !out.empty()) out += ' ';
-    space = false;
-    out += c;
-  }
-  return out;
-}
 
 [[noreturn]] void fail(const std::string& source, int line, const std::string& what) {
   throw UserError(source + ":" + std::to_string(line) + ": " + what);
@@ -72,7 +58,7 @@ std::string parse_words(std::string_view text, double line_start, std::vector<Ly
   std::size_t pos = 0;
   std::string segment;
   auto flush = [&](double seg_end) {
-    std::string w = collapse_spaces(segment);
+    std::string w = collapse_whitespace(segment);
     if (!w.empty()) words->push_back({seg_start, seg_end, w});
     segment.clear();
   };
@@ -101,7 +87,7 @@ std::string parse_words(std::string_view text, double line_start, std::vector<Ly
   } else {
     words->clear();
   }
-  return collapse_spaces(plain);
+  return collapse_whitespace(plain);
 }
 
 }  // namespace

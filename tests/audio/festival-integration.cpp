@@ -24,20 +24,7 @@ using namespace t2s::test_songs;
 
 namespace {
 
-// One folder per process: ctest runs these tests in parallel processes that would otherwise
-// overwrite each other's rendered songs. Removed when the process ends.
-fs::path work_dir() {
-  struct Dir {
-    fs::path path = fs::path(T2S_TEST_WORK) / ("festival-" + std::to_string(::getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static Dir dir;
-  return dir.path;
-}
+fs::path work_dir() { return process_work_dir("festival"); }
 
 bool have_festival() { return shell("command -v text2wave"); }
 

@@ -111,6 +111,21 @@ inline std::string score_xml(const Score& score) {
 }
 
 // Renders the score with Festival into `dir/NAME.wav` (once per process and score).
+// A scratch folder of this process under the build's test-work folder, removed when the process
+// ends: ctest runs tests in parallel processes that would otherwise overwrite each other's songs.
+inline std::filesystem::path process_work_dir(const std::string& name) {
+  struct Dir {
+    std::filesystem::path path;
+    explicit Dir(std::filesystem::path p) : path(std::move(p)) { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static Dir dir(std::filesystem::path(T2S_TEST_WORK) / (name + "-" + std::to_string(::getpid())));
+  return dir.path;
+}
+
 // ctest runs tests in parallel processes that share `dir`: each renders under its own temporary
 // names and renames onto the final ones, so a reader never sees a half-written file.
 inline std::filesystem::path render_score(const Score& score, const std::filesystem::path& dir) {

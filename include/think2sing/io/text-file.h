@@ -29,6 +29,9 @@ std::vector<std::string_view> split_lines(std::string_view text);
 // Strips ASCII whitespace at both ends.
 std::string_view trim(std::string_view s);
 
+// Trims and turns every run of spaces/tabs into one space.
+std::string collapse_whitespace(std::string_view s);
+
 // Reads a whole binary file; throws InputError when missing or larger than `max_bytes`.
 std::string read_binary_file(const std::filesystem::path& path, std::size_t max_bytes);
 
