@@ -34,8 +34,8 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # ---- the library: one folder per pipeline stage under src/ ----
 # Sources that need libtorch live in folders listed in T2S_TORCH_STAGES and are
 # built into a separate library so that the rest compiles fast.
-set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval)
-set(T2S_TORCH_STAGES runtime)
+set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval retrieval reasoning)
+set(T2S_TORCH_STAGES runtime model train)
 # Development aid: leave stages out of a build (e.g. one being rewritten): -DT2S_EXCLUDE_STAGES=audio
 set(T2S_EXCLUDE_STAGES "" CACHE STRING "Stages (src/ and tests/ folders) to leave out of this build")
 list(REMOVE_ITEM T2S_STAGES ${T2S_EXCLUDE_STAGES})
