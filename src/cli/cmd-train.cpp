@@ -1,6 +1,10 @@
 // think2sing train: the Think2Sing generator (diffusion + Intensity2Motion) on a dataset.
 #include "commands.h"
 #include "options.h"
+#include "progress-bar.h"
+#include "think2sing/core/error.h"
+#include "think2sing/core/log.h"
+#include "think2sing/train/trainer.h"
 
 namespace t2s::cli {
 namespace {
@@ -19,6 +23,7 @@ struct TrainOptions {
   std::string audio_encoder;
   std::string text_encoder;
   std::string output;
+  int eval_windows = 32;
   std::uint64_t seed = 0;
 };
 }  // namespace
@@ -44,7 +49,35 @@ void add_train_command(CLI::App& root, CommandRegistry& registry) {
       ->check(CLI::ExistingFile);
   add_seed_option(cmd, &o->seed);
   add_output_option(cmd, &o->output, "run directory (checkpoints, metrics.jsonl, loss plot)");
-  registry.add(cmd, [o] { not_built("train"); });
+  cmd->add_option("--eval-windows", o->eval_windows, "Held-out windows of the test split for the x0 loss")
+      ->check(CLI::Range(1, 100000));
+  registry.add(cmd, [o] {
+    if (o->nproc != 1) throw UserError("--nproc: distributed data-parallel training is not built yet (issue 7)");
+    if (!o->audio_encoder.empty() || !o->text_encoder.empty())
+      throw UserError("--audio-encoder/--text-encoder: TorchScript encoders are not supported yet (issue 7)");
+    t2s::TrainOptions t;
+    t.data_dir = o->data;
+    t.output_dir = o->output;
+    t.preset = o->preset;
+    t.variant = o->variant;
+    t.steps = o->steps;
+    t.batch_size = o->batch_size;
+    t.lr = o->lr;
+    t.window = o->window;
+    t.checkpoint_every = o->checkpoint_every;
+    t.log_every = o->log_every;
+    t.eval_windows = o->eval_windows;
+    t.resume = o->resume;
+    t.seed = o->seed;
+    ProgressBar bar("train", "steps");
+    TrainResult r = train_generator(t, bar.progress());
+    bar.finish();
+    log_info("{} parameters, steps {}..{} in {:.1f} s", r.parameters, r.first_step, r.last_step, r.seconds);
+    if (r.heldout.size() >= 2)
+      log_info("held-out x0 loss {:.4f} (step {}) -> {:.4f} (step {})", r.heldout.front().second, r.heldout.front().first,
+               r.heldout.back().second, r.heldout.back().first);
+    log_info("checkpoint: {}", checkpoint_path(t.output_dir).string());
+  });
 }
 
 }  // namespace t2s::cli

@@ -1,0 +1,64 @@
+#pragma once
+// Configuration of the Think2Sing generator (paper §Subtitle-guided Proxy-based Motion Generator):
+// sizes of every block, the ablation variant and the diffusion schedule. Plain data, no libtorch,
+// stored as JSON inside checkpoints.
+#include <cstddef>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace t2s {
+
+// Ablation variants of the paper (Table "Ablation studies on motion subtitles & intensity proxy").
+enum class ModelVariant {
+  kFull,         // GT/generated motion subtitles, intensity proxy + Intensity2Motion
+  kDirectFlame,  // same backbone predicts neck, expression and jaw directly (no intensity proxy)
+  kLyricsSub,    // the subtitle text of every region is replaced by the lyric line
+  kNoSub,        // no subtitles at all (mappers see f_r = 0)
+};
+std::string variant_name(ModelVariant v);       // "full", "direct-flame", "lyrics-sub", "no-sub"
+ModelVariant parse_variant(const std::string& name);  // throws UserError for an unknown name
+
+inline constexpr int kAudioChannels = 84;  // 80 log-mel + log f0 + voicing + loudness + onset
+inline constexpr int kNeckDims = 3;
+inline constexpr int kIntensityDims = 42;  // eyebrows 10 + eyes 12 + mouth 20
+
+struct ModelConfig {
+  std::string preset = "small";
+  ModelVariant variant = ModelVariant::kFull;
+  int num_expressions = 0;  // E of the head model
+  std::string head_model = "t2s-head-v1";
+  int d_model = 128;        // D, the shared latent width
+  int heads = 4;
+  int ff_mult = 4;
+  int audio_layers = 2;     // audio encoder transformer layers
+  int init_layers = 2;      // Audio-driven Motion Initializer layers
+  int mapper_layers = 2;    // Semantic Modulation layers per Component Mapper
+  int text_dim = 64;        // subtitle text encoder width (projected to D)
+  int text_layers = 1;
+  int text_max_tokens = 16;
+  int hash_buckets = 64;    // buckets for words outside the vocabulary
+  int vocab_words = 0;      // filled from the tokenizer
+  int max_relative = 256;   // learnable relative PE(i - tau_start) covers offsets [0, max_relative)
+  int i2m_dim = 128;        // Intensity2Motion width
+  int i2m_layers = 2;
+  int diffusion_steps = 1000;  // T of the forward process
+  double beta_start = 1e-4;    // linear schedule beta_t (DDPM)
+  double beta_end = 0.02;
+  double subtitle_dropout = 0.1;  // classifier-free guidance: drop all subtitles of a window
+
+  // Width of x0: neck 3 + 42 intensities (full, lyrics-sub, no-sub) or neck 3 + E + jaw 3 (direct-flame).
+  int x_dim() const;
+  // Output width of one region mapper (neck 3, eyebrows 10, eyes 12, mouth 20; direct-flame: E + 3 for faces).
+  int mapper_out(int region) const;
+  bool uses_subtitles() const { return variant != ModelVariant::kNoSub; }
+  bool uses_intensity() const { return variant != ModelVariant::kDirectFlame; }
+};
+
+// Presets: "small" (CPU default, <= 8 M parameters) and "paper" (~22 M). Throws UserError otherwise.
+ModelConfig model_preset(const std::string& preset, ModelVariant variant, int num_expressions);
+
+nlohmann::json model_config_json(const ModelConfig& c);
+ModelConfig model_config_from_json(const nlohmann::json& j);  // throws UserError on a malformed object
+
+}  // namespace t2s

@@ -1,0 +1,43 @@
+#pragma once
+// What the generator reads and how it is normalised (torch-free, shared by train/ and the
+// Generator): the 84 audio channels per frame, the normalisation statistics stored in checkpoints,
+// and the subtitles of one window in frames.
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "think2sing/audio/frame-features.h"
+#include "think2sing/subtitles/motion-subtitle.h"
+
+namespace t2s {
+
+// Frame features -> [T * 84]: ln-mel (80 bands; other band counts are resampled by nearest band),
+// log2(f0 / 100 Hz) (0 unvoiced), voicing, loudness_dbfs / 60, onset strength. Unnormalised.
+std::vector<float> audio_channels(const FrameFeatures& features);
+
+// Per-channel statistics of the training split, kept in the checkpoint.
+struct NormStats {
+  std::vector<float> audio_mean, audio_std;    // [84]
+  std::vector<float> neck_mean, neck_std;      // [3]  neck pose (radians)
+  std::vector<float> motion_mean, motion_std;  // [E + 3] expression then jaw pose
+  std::vector<float> range_mean;               // [84] mean per-window dL min (42) then max (42), metres,
+                                               // used as the range of generated intensities
+};
+nlohmann::json norm_stats_json(const NormStats& s);
+NormStats norm_stats_from_json(const nlohmann::json& j);  // throws UserError when malformed
+
+// A subtitle clipped to a window of L frames starting at frame s: frames [begin, end) inside the
+// window, and tau_start - s (may be negative when the subtitle began before the window).
+struct WindowSubtitle {
+  Region region = Region::kMouth;
+  int begin = 0, end = 0;
+  int start_offset = 0;
+  std::string text;
+};
+// Subtitles overlapping [s, s + L) at `fps` (times rounded to the nearest frame).
+std::vector<WindowSubtitle> window_subtitles(const std::vector<MotionSubtitle>& subtitles, double fps, int s, int L);
+
+}  // namespace t2s

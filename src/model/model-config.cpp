@@ -1,0 +1,96 @@
+#include "think2sing/model/model-config.h"
+
+#include "think2sing/core/error.h"
+
+namespace t2s {
+
+std::string variant_name(ModelVariant v) {
+  switch (v) {
+    case ModelVariant::kFull: return "full";
+    case ModelVariant::kDirectFlame: return "direct-flame";
+    case ModelVariant::kLyricsSub: return "lyrics-sub";
+    case ModelVariant::kNoSub: return "no-sub";
+  }
+  return "full";
+}
+
+ModelVariant parse_variant(const std::string& name) {
+  for (ModelVariant v : {ModelVariant::kFull, ModelVariant::kDirectFlame, ModelVariant::kLyricsSub, ModelVariant::kNoSub})
+    if (variant_name(v) == name) return v;
+  throw UserError("unknown model variant '" + name + "' (full, direct-flame, lyrics-sub, no-sub)");
+}
+
+int ModelConfig::x_dim() const { return uses_intensity() ? kNeckDims + kIntensityDims : kNeckDims + num_expressions + 3; }
+
+int ModelConfig::mapper_out(int region) const {
+  // region order of the mappers: 0 eyebrows, 1 eyes, 2 mouth, 3 neck (subtitles/motion-subtitle.h Region)
+  static constexpr int kOut[4] = {10, 12, 20, kNeckDims};
+  if (region == 3) return kNeckDims;
+  return uses_intensity() ? kOut[region] : num_expressions + 3;
+}
+
+ModelConfig model_preset(const std::string& preset, ModelVariant variant, int num_expressions) {
+  ModelConfig c;
+  c.preset = preset;
+  c.variant = variant;
+  c.num_expressions = num_expressions;
+  if (preset == "small") return c;
+  if (preset == "paper") {
+    c.d_model = 384;
+    c.heads = 6;
+    c.audio_layers = 3;
+    c.init_layers = 3;
+    c.mapper_layers = 2;
+    c.text_dim = 256;
+    c.text_layers = 2;
+    c.i2m_dim = 256;
+    c.i2m_layers = 2;
+    return c;
+  }
+  throw UserError("unknown model preset '" + preset + "' (small, paper)");
+}
+
+nlohmann::json model_config_json(const ModelConfig& c) {
+  return {{"preset", c.preset}, {"variant", variant_name(c.variant)}, {"num_expressions", c.num_expressions},
+          {"head_model", c.head_model}, {"d_model", c.d_model}, {"heads", c.heads}, {"ff_mult", c.ff_mult},
+          {"audio_layers", c.audio_layers}, {"init_layers", c.init_layers}, {"mapper_layers", c.mapper_layers},
+          {"text_dim", c.text_dim}, {"text_layers", c.text_layers}, {"text_max_tokens", c.text_max_tokens},
+          {"hash_buckets", c.hash_buckets}, {"vocab_words", c.vocab_words}, {"max_relative", c.max_relative},
+          {"i2m_dim", c.i2m_dim}, {"i2m_layers", c.i2m_layers}, {"diffusion_steps", c.diffusion_steps},
+          {"beta_start", c.beta_start}, {"beta_end", c.beta_end}, {"subtitle_dropout", c.subtitle_dropout}};
+}
+
+ModelConfig model_config_from_json(const nlohmann::json& j) {
+  try {
+    ModelConfig c;
+    c.preset = j.at("preset").get<std::string>();
+    c.variant = parse_variant(j.at("variant").get<std::string>());
+    c.num_expressions = j.at("num_expressions").get<int>();
+    c.head_model = j.at("head_model").get<std::string>();
+    c.d_model = j.at("d_model").get<int>();
+    c.heads = j.at("heads").get<int>();
+    c.ff_mult = j.at("ff_mult").get<int>();
+    c.audio_layers = j.at("audio_layers").get<int>();
+    c.init_layers = j.at("init_layers").get<int>();
+    c.mapper_layers = j.at("mapper_layers").get<int>();
+    c.text_dim = j.at("text_dim").get<int>();
+    c.text_layers = j.at("text_layers").get<int>();
+    c.text_max_tokens = j.at("text_max_tokens").get<int>();
+    c.hash_buckets = j.at("hash_buckets").get<int>();
+    c.vocab_words = j.at("vocab_words").get<int>();
+    c.max_relative = j.at("max_relative").get<int>();
+    c.i2m_dim = j.at("i2m_dim").get<int>();
+    c.i2m_layers = j.at("i2m_layers").get<int>();
+    c.diffusion_steps = j.at("diffusion_steps").get<int>();
+    c.beta_start = j.at("beta_start").get<double>();
+    c.beta_end = j.at("beta_end").get<double>();
+    c.subtitle_dropout = j.at("subtitle_dropout").get<double>();
+    if (c.d_model <= 0 || c.heads <= 0 || c.d_model % c.heads != 0 || c.diffusion_steps < 1 || c.num_expressions <= 0)
+      throw UserError("model config: inconsistent sizes");
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(std::string("model config: ") + e.what());
+  }
+}
+
+}  // namespace t2s

@@ -1,0 +1,65 @@
+#include "think2sing/model/model-inputs.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "think2sing/core/error.h"
+#include "think2sing/model/model-config.h"
+
+namespace t2s {
+
+std::vector<float> audio_channels(const FrameFeatures& f) {
+  const std::size_t T = f.frames();
+  std::vector<float> out(T * kAudioChannels, 0.0f);
+  for (std::size_t k = 0; k < T; ++k) {
+    float* row = out.data() + k * kAudioChannels;
+    const float* mel = f.mel(k);
+    for (int b = 0; b < 80; ++b) {
+      const int src = f.mel_bands == 80 ? b : std::min(f.mel_bands - 1, b * f.mel_bands / 80);
+      row[b] = mel[src];
+    }
+    row[80] = f.f0_hz[k] > 0.0f ? std::log2(f.f0_hz[k] / 100.0f) : 0.0f;
+    row[81] = f.voicing[k];
+    row[82] = f.loudness_dbfs[k] / 60.0f;
+    row[83] = f.onset_strength[k];
+  }
+  return out;
+}
+
+nlohmann::json norm_stats_json(const NormStats& s) {
+  return {{"audio_mean", s.audio_mean}, {"audio_std", s.audio_std}, {"neck_mean", s.neck_mean},
+          {"neck_std", s.neck_std}, {"motion_mean", s.motion_mean}, {"motion_std", s.motion_std},
+          {"range_mean", s.range_mean}};
+}
+
+NormStats norm_stats_from_json(const nlohmann::json& j) {
+  try {
+    NormStats s;
+    s.audio_mean = j.at("audio_mean").get<std::vector<float>>();
+    s.audio_std = j.at("audio_std").get<std::vector<float>>();
+    s.neck_mean = j.at("neck_mean").get<std::vector<float>>();
+    s.neck_std = j.at("neck_std").get<std::vector<float>>();
+    s.motion_mean = j.at("motion_mean").get<std::vector<float>>();
+    s.motion_std = j.at("motion_std").get<std::vector<float>>();
+    s.range_mean = j.at("range_mean").get<std::vector<float>>();
+    if (s.audio_mean.size() != kAudioChannels || s.audio_std.size() != kAudioChannels || s.neck_mean.size() != 3 ||
+        s.neck_std.size() != 3 || s.motion_mean.size() != s.motion_std.size() || s.range_mean.size() != 84)
+      throw UserError("normalisation stats: wrong sizes");
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(std::string("normalisation stats: ") + e.what());
+  }
+}
+
+std::vector<WindowSubtitle> window_subtitles(const std::vector<MotionSubtitle>& subtitles, double fps, int s, int L) {
+  std::vector<WindowSubtitle> out;
+  for (const MotionSubtitle& m : subtitles) {
+    const int a = static_cast<int>(std::lround(m.start * fps)), b = static_cast<int>(std::lround(m.end * fps));
+    const int begin = std::max(a - s, 0), end = std::min(b - s, L);
+    if (end <= begin) continue;
+    out.push_back({m.region, begin, end, a - s, m.description});
+  }
+  return out;
+}
+
+}  // namespace t2s

@@ -1,0 +1,202 @@
+#pragma once
+// The Think2Sing generator network in libtorch (paper §Subtitle-guided Proxy-based Motion
+// Generator). Internal header: it includes torch, so only model/ and train/ sources and their
+// tests include it; the public API is model/generator.h and train/trainer.h.
+#include <torch/torch.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "think2sing/model/model-config.h"
+#include "think2sing/model/model-inputs.h"
+#include "think2sing/model/subtitle-tokenizer.h"
+
+namespace t2s::model {
+
+// Encoder layer stack (self-attention + FFN, pre-norm) used by several blocks.
+torch::nn::TransformerEncoder make_encoder(int d_model, int heads, int ff_mult, int layers);
+
+// Fixed sinusoidal table [length, dim] (frames / diffusion steps).
+torch::Tensor sinusoidal_table(int64_t length, int64_t dim);
+
+// Audio encoder: frame features -> convolution + transformer at the motion frame rate.
+class AudioEncoderImpl : public torch::nn::Module {
+ public:
+  explicit AudioEncoderImpl(const ModelConfig& c);
+  // audio: [B, L, 84] -> [B, L, D]
+  torch::Tensor forward(const torch::Tensor& audio);
+
+ private:
+  static constexpr int64_t kKernel = 5;
+  torch::nn::Linear conv1_{nullptr}, conv2_{nullptr};
+  torch::nn::TransformerEncoder encoder_{nullptr};
+};
+TORCH_MODULE(AudioEncoder);
+
+// Audio-driven Motion Initializer: audio features + noisy x_t + diffusion-step embedding -> z.
+class MotionInitializerImpl : public torch::nn::Module {
+ public:
+  explicit MotionInitializerImpl(const ModelConfig& c);
+  // audio_feat: [B, L, D], x_t: [B, L, X], t: [B] (int64, 0..T-1) -> z: [B, L, D]
+  torch::Tensor forward(const torch::Tensor& audio_feat, const torch::Tensor& x_t, const torch::Tensor& t);
+  // The output projection, whose parameters every loss term shares (adaptive loss weights).
+  torch::nn::Linear& output() { return out_; }
+
+ private:
+  int steps_;
+  torch::nn::Linear x_in_{nullptr}, t_mlp1_{nullptr}, t_mlp2_{nullptr}, out_{nullptr};
+  torch::nn::TransformerEncoder encoder_{nullptr};
+  torch::Tensor step_table_, frame_table_;
+};
+TORCH_MODULE(MotionInitializer);
+
+// Subtitle text encoder (CLIP in the paper): token ids -> small transformer -> Linear to D.
+class TextEncoderImpl : public torch::nn::Module {
+ public:
+  TextEncoderImpl(const ModelConfig& c, int num_ids);
+  // tokens: [N, K] int64 (0 = pad) -> emb: [N, D]
+  torch::Tensor forward(const torch::Tensor& tokens);
+
+ private:
+  torch::nn::Embedding embed_{nullptr}, pos_{nullptr};
+  torch::nn::TransformerEncoder encoder_{nullptr};
+  torch::nn::Linear project_{nullptr};
+};
+TORCH_MODULE(TextEncoder);
+
+// Where subtitles lie in a batch of windows, for one region: the index of the subtitle (into the
+// batch's table of unique descriptions) covering each frame, -1 outside, and the frame offset
+// i - tau_start. Built on the CPU by the data side.
+struct RegionLayout {
+  torch::Tensor index;   // [B, L] int64, -1 = no subtitle
+  torch::Tensor offset;  // [B, L] int64, i - tau_start (0 outside)
+};
+
+// Time-aligned subtitle features f_r: emb repeated over the interval + learnable PE(i - tau_start).
+class SubtitleFeaturesImpl : public torch::nn::Module {
+ public:
+  explicit SubtitleFeaturesImpl(const ModelConfig& c);
+  // emb: [N, D] (N may be 0), layout [B, L] -> f_r: [B, L, D] (zero outside subtitles), mask: [B, L] bool
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& emb, const RegionLayout& layout);
+
+ private:
+  int max_relative_;
+  torch::nn::Embedding pe_{nullptr};
+};
+TORCH_MODULE(SubtitleFeatures);
+
+// Semantic Modulation layer: Semantic Alignment (masked temporal attention + channel attention)
+// and Semantic Injection (AdaLN, zero-initialised so that the layer is the identity at init).
+class SemanticModulationImpl : public torch::nn::Module {
+ public:
+  explicit SemanticModulationImpl(int d_model);
+  // z: [B, L, D], f: [B, L, D], mask: [B, L] bool -> z_out: [B, L, D]
+  torch::Tensor forward(const torch::Tensor& z, const torch::Tensor& f, const torch::Tensor& mask);
+  // f~ = A_T V_T + V_C A_C^T: [B, L, D] (exposed for tests)
+  torch::Tensor align(const torch::Tensor& z, const torch::Tensor& f, const torch::Tensor& mask);
+
+ private:
+  int d_;
+  torch::nn::Linear tq_{nullptr}, tk_{nullptr}, tv_{nullptr}, cq_{nullptr}, ck_{nullptr}, cv_{nullptr};
+  torch::nn::LayerNorm norm_{nullptr};
+  torch::nn::Linear ada_{nullptr};  // f_r -> [gamma, beta], zero-initialised
+};
+TORCH_MODULE(SemanticModulation);
+
+// Component Mapper: Semantic Modulation stack + output head for one region.
+class ComponentMapperImpl : public torch::nn::Module {
+ public:
+  ComponentMapperImpl(int d_model, int layers, int out_dim);
+  // z: [B, L, D], f: [B, L, D], mask: [B, L] -> [B, L, out_dim]
+  torch::Tensor forward(torch::Tensor z, const torch::Tensor& f, const torch::Tensor& mask);
+
+ private:
+  torch::nn::ModuleList layers_{nullptr};
+  torch::nn::LayerNorm norm_{nullptr};
+  torch::nn::Linear head_{nullptr};
+};
+TORCH_MODULE(ComponentMapper);
+
+// Intensity2Motion f_phi: intensities + per-window min/max -> expression E + jaw 3.
+class Intensity2MotionImpl : public torch::nn::Module {
+ public:
+  explicit Intensity2MotionImpl(const ModelConfig& c);
+  // intensity: [B, L, 42] in [-1, 1], range: [B, 84] (min 42, max 42; centimetres) -> [B, L, E + 3]
+  torch::Tensor forward(const torch::Tensor& intensity, const torch::Tensor& range);
+
+ private:
+  torch::nn::Linear in_{nullptr}, out_{nullptr};
+  torch::nn::TransformerEncoder encoder_{nullptr};
+  torch::Tensor frame_table_;
+};
+TORCH_MODULE(Intensity2Motion);
+
+// Conditions of one batch of windows.
+struct Conditions {
+  torch::Tensor audio;                  // [B, L, 84] normalised frame features
+  torch::Tensor tokens;                 // [N, K] unique subtitle descriptions of the batch
+  std::array<RegionLayout, 4> layout;   // per Region (eyebrows, eyes, mouth, neck)
+  torch::Tensor keep;                   // [B] bool: false = subtitles dropped (classifier-free guidance)
+};
+
+// Builds the conditions of a batch: audio [B, L, 84] (normalised), the subtitles of each window
+// (variant lyrics-sub: the lyric lines, given here as subtitles), unique descriptions tokenised once
+// (the text encoder runs once per unique description of the batch). keep = all true.
+Conditions make_conditions(torch::Tensor audio, const std::vector<std::vector<WindowSubtitle>>& windows,
+                           const SubtitleTokenizer& tokenizer, const ModelConfig& c);
+
+// The denoiser: predicts x0 from x_t. Regions follow subtitles/motion-subtitle.h Region order.
+class Think2SingNetImpl : public torch::nn::Module {
+ public:
+  Think2SingNetImpl(const ModelConfig& c, int num_ids);
+  // x_t: [B, L, X], t: [B] -> x0_hat: [B, L, X] (X = config.x_dim(): [neck 3, brows 10, eyes 12, mouth 20])
+  torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t, const Conditions& cond);
+  // The same with the audio encoder output precomputed (sampling reuses it): audio_feat [B, L, D].
+  torch::Tensor denoise(const torch::Tensor& audio_feat, const torch::Tensor& x_t, const torch::Tensor& t,
+                        const Conditions& cond);
+
+  const ModelConfig& config() const { return config_; }
+  AudioEncoder audio_encoder{nullptr};
+  MotionInitializer initializer{nullptr};
+  TextEncoder text_encoder{nullptr};
+  SubtitleFeatures subtitle_features{nullptr};
+  std::array<ComponentMapper, 4> mappers{nullptr, nullptr, nullptr, nullptr};
+
+ private:
+  ModelConfig config_;
+};
+TORCH_MODULE(Think2SingNet);
+
+// The full generator: denoiser + Intensity2Motion (none for direct-flame).
+class GeneratorNetImpl : public torch::nn::Module {
+ public:
+  GeneratorNetImpl(const ModelConfig& c, int num_ids);
+  Think2SingNet denoiser{nullptr};
+  Intensity2Motion i2m{nullptr};
+};
+TORCH_MODULE(GeneratorNet);
+
+// Linear beta schedule of the forward process q(x_t | x_{t-1}) = N(sqrt(1 - beta_t) x_{t-1}, beta_t I),
+// beta_t = beta_start + (beta_end - beta_start) t / (T - 1) for t = 0..T-1 (DDPM's 1e-4 .. 0.02).
+struct DiffusionSchedule {
+  explicit DiffusionSchedule(const ModelConfig& c);
+  torch::Tensor betas;           // [T] float64
+  torch::Tensor alphas_cumprod;  // [T] float64, abar_t = prod_{s<=t} (1 - beta_s)
+  int steps() const { return static_cast<int>(betas.size(0)); }
+  // x_t = sqrt(abar_t) x0 + sqrt(1 - abar_t) noise; x0, noise: [B, L, X], t: [B]
+  torch::Tensor q_sample(const torch::Tensor& x0, const torch::Tensor& t, const torch::Tensor& noise) const;
+};
+
+// The DDIM timesteps for `steps` sampling steps: evenly spaced, descending, starting at T - 1.
+std::vector<int64_t> ddim_timesteps(int diffusion_steps, int steps);
+
+// Deterministic DDIM (eta = 0) from x_T = noise [B, L, X], with classifier-free guidance
+// x0 = x0_uncond + w (x0_cond - x0_uncond) when guidance != 1 (w = guidance). Returns x0 [B, L, X].
+torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
+                          const torch::Tensor& noise, int steps, double guidance);
+
+// Total number of parameters.
+int64_t count_parameters(const torch::nn::Module& m);
+
+}  // namespace t2s::model

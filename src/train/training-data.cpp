@@ -1,0 +1,161 @@
+#include "think2sing/train/training-data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "think2sing/core/error.h"
+#include "think2sing/dataset/clip-record.h"
+#include "think2sing/dataset/dataset-index.h"
+#include "think2sing/io/npz.h"
+#include "think2sing/motion/motion-file.h"
+
+namespace t2s {
+
+namespace fs = std::filesystem;
+
+std::uint64_t step_seed(std::uint64_t seed, std::int64_t step) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(step) + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const std::string& split, ModelVariant variant) {
+  std::vector<TrainingClip> out;
+  for (const std::string& name : dataset_clips(data_dir, split)) {
+    const fs::path dir = data_dir / "clips" / name;
+    TrainingClip c;
+    c.name = name;
+    FrameFeatures f = read_frame_features(dir / "features.t2sf");
+    c.fps = f.fps;
+    c.audio = audio_channels(f);
+    auto npz = read_npz(dir / "intensity.npz");
+    auto it = npz.find("amplitude");
+    if (it == npz.end() || it->second.shape.size() != 2 || it->second.shape[1] != kIntensityDims)
+      throw InputError((dir / "intensity.npz").string(), "needs 'amplitude' float32 [T, 42]");
+    c.amplitude = it->second.to_float((dir / "intensity.npz").string());
+    MotionSequence m = read_motion(dir / "motion.npz");
+    c.num_expressions = m.num_expressions;
+    c.expression_names = m.expression_names;
+    c.head_model = m.head_model;
+    const std::size_t T = std::min({f.frames(), it->second.shape[0], m.frames()});
+    c.frames = T;
+    c.audio.resize(T * kAudioChannels);
+    c.amplitude.resize(T * kIntensityDims);
+    c.neck.assign(m.neck_pose.begin(), m.neck_pose.begin() + static_cast<std::ptrdiff_t>(T * 3));
+    const std::size_t E = m.num_expressions, M = E + 3;
+    c.motion.resize(T * M);
+    for (std::size_t k = 0; k < T; ++k) {
+      std::copy_n(m.expression.data() + k * E, E, c.motion.data() + k * M);
+      std::copy_n(m.jaw_pose.data() + k * 3, 3, c.motion.data() + k * M + E);
+    }
+    if (variant == ModelVariant::kLyricsSub) {
+      // the lyric line replaces the subtitle text of every region over the line's interval
+      ClipRecord rec = read_clip_record(dir / "record.json");
+      for (const LineRecord& line : rec.lines)
+        for (Region r : kAllRegions) c.subtitles.push_back({line.start, line.end, r, line.text, 0});
+    } else if (variant != ModelVariant::kNoSub) {
+      c.subtitles = load_motion_subtitles(dir / "subtitles.srt");
+    }
+    if (!out.empty() && out.front().num_expressions != c.num_expressions)
+      throw InputError(dir.string(), "clips use different head models (expression counts differ)");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+void window_intensity(const TrainingClip& clip, int s, int L, float* values, float* min, float* max) {
+  for (std::size_t l = 0; l < kIntensityDims; ++l) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < L; ++i) {
+      const float v = clip.amplitude[(s + i) * kIntensityDims + l];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    min[l] = lo;
+    max[l] = hi;
+    for (int i = 0; i < L; ++i) {
+      const float v = clip.amplitude[(s + i) * kIntensityDims + l];
+      values[i * kIntensityDims + l] = hi > lo ? 2.0f * (v - lo) / (hi - lo) - 1.0f : 0.0f;
+    }
+  }
+}
+
+NormStats compute_norm_stats(const std::vector<TrainingClip>& clips, int window) {
+  if (clips.empty()) throw UserError("the dataset has no training clips");
+  auto stats = [&](auto member, std::size_t width, std::vector<float>& mean, std::vector<float>& sd) {
+    std::vector<double> s(width, 0.0), s2(width, 0.0);
+    double n = 0;
+    for (const TrainingClip& c : clips) {
+      const std::vector<float>& v = c.*member;
+      for (std::size_t k = 0; k < c.frames; ++k)
+        for (std::size_t j = 0; j < width; ++j) {
+          const double x = v[k * width + j];
+          s[j] += x;
+          s2[j] += x * x;
+        }
+      n += static_cast<double>(c.frames);
+    }
+    mean.resize(width);
+    sd.resize(width);
+    for (std::size_t j = 0; j < width; ++j) {
+      const double m = s[j] / std::max(n, 1.0);
+      mean[j] = static_cast<float>(m);
+      sd[j] = static_cast<float>(std::max(1e-3, std::sqrt(std::max(0.0, s2[j] / std::max(n, 1.0) - m * m))));
+    }
+  };
+  NormStats st;
+  stats(&TrainingClip::audio, kAudioChannels, st.audio_mean, st.audio_std);
+  stats(&TrainingClip::neck, 3, st.neck_mean, st.neck_std);
+  stats(&TrainingClip::motion, clips.front().num_expressions + 3, st.motion_mean, st.motion_std);
+  std::vector<double> range(84, 0.0);
+  double n = 0;
+  std::vector<float> values(static_cast<std::size_t>(window) * kIntensityDims), lo(42), hi(42);
+  for (const TrainingClip& c : clips)
+    for (int s = 0; s + window <= static_cast<int>(c.frames); s += window) {
+      window_intensity(c, s, window, values.data(), lo.data(), hi.data());
+      for (int l = 0; l < 42; ++l) {
+        range[l] += lo[l];
+        range[42 + l] += hi[l];
+      }
+      n += 1;
+    }
+  st.range_mean.resize(84);
+  for (int j = 0; j < 84; ++j) st.range_mean[j] = static_cast<float>(range[j] / std::max(n, 1.0));
+  return st;
+}
+
+std::vector<WindowRef> sample_windows(const std::vector<TrainingClip>& clips, int window, int count,
+                                      std::uint64_t seed, std::int64_t step) {
+  std::vector<int> usable;
+  for (std::size_t i = 0; i < clips.size(); ++i)
+    if (static_cast<int>(clips[i].frames) >= window) usable.push_back(static_cast<int>(i));
+  if (usable.empty())
+    throw UserError("no training clip has " + std::to_string(window) + " frames: lower --window");
+  std::mt19937_64 rng(step_seed(seed, step));
+  std::vector<WindowRef> out;
+  for (int b = 0; b < count; ++b) {
+    const int c = usable[rng() % usable.size()];
+    const int span = static_cast<int>(clips[c].frames) - window + 1;
+    out.push_back({c, static_cast<int>(rng() % static_cast<std::uint64_t>(span))});
+  }
+  return out;
+}
+
+std::vector<WindowRef> evaluation_windows(const std::vector<TrainingClip>& clips, int window, int max_windows) {
+  std::vector<WindowRef> out;
+  for (int k = 0; static_cast<int>(out.size()) < max_windows; ++k) {
+    bool any = false;
+    for (std::size_t c = 0; c < clips.size() && static_cast<int>(out.size()) < max_windows; ++c) {
+      const int s = k * window;
+      if (s + window > static_cast<int>(clips[c].frames)) continue;
+      out.push_back({static_cast<int>(c), s});
+      any = true;
+    }
+    if (!any) break;
+  }
+  return out;
+}
+
+}  // namespace t2s

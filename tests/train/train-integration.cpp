@@ -1,0 +1,186 @@
+// Issue 7 acceptance (integration): `think2sing train` end to end on a 12-song synthetic dataset,
+// kill -9 mid-run + --resume reproducing the uninterrupted loss sequence exactly, refusal of
+// corrupt or mismatching checkpoints, and generation through the Generator API.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "test-support.h"
+#include "think2sing/audio/frame-features.h"
+#include "think2sing/core/error.h"
+#include "think2sing/dataset/dataset-index.h"
+#include "think2sing/model/generator.h"
+#include "think2sing/train/trainer.h"
+#include "train-corpus.h"
+
+extern char** environ;
+
+namespace t2s {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kArgs = " --train-steps 200 --batch-size 4 --window 32 --checkpoint-every 20 --log-every 4 "
+                          "--eval-windows 8 --seed 3";
+
+std::map<int, double> step_losses(const fs::path& metrics) {
+  std::map<int, double> out;
+  std::ifstream in(metrics);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    if (j.contains("loss")) out[j["step"].get<int>()] = j["loss"].get<double>();
+  }
+  return out;
+}
+
+class Train : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    try {
+      data = test::train_dataset();
+    } catch (const std::exception& e) {
+      setup_error = e.what();
+      return;
+    }
+    // one uninterrupted reference run, shared by the ctest processes (file lock + binary stamp)
+    run = fs::path(T2S_TEST_WORK) / "train-integration" / "uninterrupted";
+    fs::create_directories(run.parent_path());
+    const std::string stamp = std::to_string(fs::last_write_time(T2S_BINARY).time_since_epoch().count()) + kArgs;
+    int lock = ::open((run.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+    ::flock(lock, LOCK_EX);
+    const fs::path done = run.string() + ".done";
+    if (!fs::exists(done) || test::read_file(done) != stamp) {
+      fs::remove_all(run);
+      auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + run.string() + kArgs);
+      if (r.exit_code != 0)
+        setup_error = "train failed: " + r.output;
+      else
+        test::write_file(done, stamp);
+    }
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
+  }
+  void SetUp() override { ASSERT_TRUE(setup_error.empty()) << setup_error; }
+  static fs::path data, run;
+  static std::string setup_error;
+};
+fs::path Train::data, Train::run;
+std::string Train::setup_error;
+
+TEST_F(Train, WritesACheckpointMetricsAndALossPlot) {
+  EXPECT_TRUE(fs::exists(checkpoint_path(run)));
+  EXPECT_TRUE(fs::exists(run / "loss.svg"));
+  auto losses = step_losses(run / "metrics.jsonl");
+  ASSERT_EQ(losses.size(), 200u);
+  EXPECT_EQ(losses.begin()->first, 1);
+  for (auto [step, loss] : losses) EXPECT_TRUE(std::isfinite(loss)) << step;
+  EXPECT_NE(test::read_file(run / "loss.svg").find("<svg"), std::string::npos);
+  // adaptive weights are logged every --log-every steps
+  std::ifstream in(run / "metrics.jsonl");
+  std::string line;
+  int weighted = 0;
+  while (std::getline(in, line)) weighted += nlohmann::json::parse(line).contains("weights");
+  EXPECT_EQ(weighted, 200 / 4);
+}
+
+TEST_F(Train, KillNineAndResumeGiveTheUninterruptedLossSequence) {
+  const fs::path dir = test::scratch_dir("train-resume");
+  const std::string cmd = std::string(T2S_BINARY) + " --threads 1 -q train " + data.string() + " -o " + dir.string() + kArgs;
+  pid_t pid = 0;
+  const char* argv[] = {"/bin/sh", "-c", nullptr, nullptr};
+  const std::string exec_cmd = "exec " + cmd + " >" + (dir.parent_path() / "train-resume.log").string() + " 2>&1";
+  argv[2] = exec_cmd.c_str();
+  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ), 0);
+  // wait for the second checkpoint (step 40), then kill -9 between checkpoints
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
+  int status = 0;
+  bool exited = false;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    auto losses = step_losses(dir / "metrics.jsonl");
+    if (!losses.empty() && losses.rbegin()->first >= 40) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_FALSE(exited) << "the run ended before it could be killed: " << test::read_file(dir.parent_path() / "train-resume.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  ::kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  auto before = step_losses(dir / "metrics.jsonl");
+  ASSERT_LT(before.rbegin()->first, 200) << "killed too late";
+  auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + dir.string() + kArgs + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto resumed = step_losses(dir / "metrics.jsonl");
+  auto reference = step_losses(run / "metrics.jsonl");
+  ASSERT_EQ(resumed.size(), reference.size());
+  for (auto [step, loss] : reference) EXPECT_EQ(resumed[step], loss) << "step " << step;
+}
+
+TEST_F(Train, CorruptOrMismatchingCheckpointsAreRefused) {
+  const fs::path dir = test::scratch_dir("train-corrupt");
+  fs::copy_file(checkpoint_path(run), checkpoint_path(dir));
+  std::string bytes = test::read_file(checkpoint_path(dir));
+  bytes[bytes.size() / 2] ^= 0x10;
+  test::write_file(checkpoint_path(dir), bytes);
+  auto r = test::run_think2sing("-q train " + data.string() + " -o " + dir.string() + kArgs + " --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("checksum"), std::string::npos) << r.output;
+  EXPECT_THROW(Generator::load(checkpoint_path(dir)), InputError);
+
+  fs::copy_file(checkpoint_path(run), checkpoint_path(dir), fs::copy_options::overwrite_existing);
+  r = test::run_think2sing("-q train " + data.string() + " -o " + dir.string() +
+                           " --train-steps 300 --batch-size 5 --window 32 --seed 3 --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("batch_size"), std::string::npos) << r.output;
+
+  test::write_file(checkpoint_path(dir), "not a checkpoint at all, just text");
+  r = test::run_think2sing("-q train " + data.string() + " -o " + dir.string() + kArgs + " --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a think2sing checkpoint"), std::string::npos) << r.output;
+}
+
+TEST_F(Train, TheGeneratorLoadsTheCheckpointAndMakesMotion) {
+  Generator g = Generator::load(checkpoint_path(run));
+  EXPECT_EQ(g.trained_steps(), 200);
+  EXPECT_EQ(g.window(), 32);
+  EXPECT_EQ(g.head_model(), "t2s-head-v1");
+  const std::string clip = dataset_clips(data, "test").front();
+  FrameFeatures f = read_frame_features(data / "clips" / clip / "features.t2sf");
+  auto subs = load_motion_subtitles(data / "clips" / clip / "subtitles.srt");
+  f.f0_hz.resize(100);  // 100 frames: windows 0..32..64 and one shifted back to 68
+  f.voicing.resize(100);
+  f.loudness_dbfs.resize(100);
+  f.onset_strength.resize(100);
+  f.log_mel.resize(100 * static_cast<std::size_t>(f.mel_bands));
+  MotionSequence m = g.generate(f, subs, {.seed = 1, .guidance = 2.0, .steps = 5});
+  ASSERT_EQ(m.frames(), 100u);
+  EXPECT_EQ(m.num_expressions, static_cast<std::size_t>(g.config().num_expressions));
+  EXPECT_EQ(m.expression.size(), 100u * m.num_expressions);
+  for (float v : m.expression) ASSERT_TRUE(std::isfinite(v));
+  for (float v : m.neck_pose) ASSERT_TRUE(std::isfinite(v));
+  // deterministic for a seed, different for another
+  MotionSequence again = g.generate(f, subs, {.seed = 1, .guidance = 2.0, .steps = 5});
+  EXPECT_EQ(again.expression, m.expression);
+  MotionSequence other = g.generate(f, subs, {.seed = 2, .guidance = 2.0, .steps = 5});
+  EXPECT_NE(other.expression, m.expression);
+}
+
+}  // namespace
+}  // namespace t2s

@@ -1,0 +1,97 @@
+// Unit tests of the training data side: window intensity normalisation, the deterministic sampler,
+// evaluation windows, window subtitles and the checkpoint container.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test-support.h"
+#include "think2sing/core/error.h"
+#include "think2sing/model/checkpoint-file.h"
+#include "think2sing/model/model-inputs.h"
+#include "think2sing/train/training-data.h"
+
+namespace t2s {
+namespace {
+
+TrainingClip clip_of(std::size_t frames) {
+  TrainingClip c;
+  c.frames = frames;
+  c.amplitude.resize(frames * 42);
+  for (std::size_t k = 0; k < frames; ++k)
+    for (int l = 0; l < 42; ++l) c.amplitude[k * 42 + l] = l == 5 ? 0.002f : 0.001f * static_cast<float>(k % 7) + l * 1e-4f;
+  return c;
+}
+
+TEST(TrainingData, WindowIntensityIsInMinusOneOneAndConstantLandmarksGiveZero) {
+  auto c = clip_of(40);
+  std::vector<float> v(20 * 42), lo(42), hi(42);
+  window_intensity(c, 3, 20, v.data(), lo.data(), hi.data());
+  EXPECT_FLOAT_EQ(lo[0], 0.0f);
+  EXPECT_FLOAT_EQ(hi[0], 0.006f);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(v[i * 42 + 5], 0.0f);  // max == min
+    EXPECT_GE(v[i * 42], -1.0f);
+    EXPECT_LE(v[i * 42], 1.0f);
+  }
+  // frame 3 + 4 = 7 -> k % 7 = 0 -> minimum -> -1; frame 3 + 3 = 6 -> 6 -> maximum -> 1
+  EXPECT_FLOAT_EQ(v[4 * 42], -1.0f);
+  EXPECT_FLOAT_EQ(v[3 * 42], 1.0f);
+}
+
+TEST(TrainingData, SamplerIsAPureFunctionOfSeedAndStep) {
+  std::vector<TrainingClip> clips = {clip_of(50), clip_of(10), clip_of(200)};
+  auto a = sample_windows(clips, 32, 16, 3, 7), b = sample_windows(clips, 32, 16, 3, 7), d = sample_windows(clips, 32, 16, 3, 8);
+  bool differs = false;
+  for (int i = 0; i < 16; ++i) {
+    EXPECT_EQ(a[i].clip, b[i].clip);
+    EXPECT_EQ(a[i].start, b[i].start);
+    EXPECT_NE(a[i].clip, 1);  // too short
+    EXPECT_LE(a[i].start + 32, static_cast<int>(clips[a[i].clip].frames));
+    differs |= a[i].clip != d[i].clip || a[i].start != d[i].start;
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_THROW(sample_windows(clips, 500, 4, 0, 0), UserError);
+  auto e = evaluation_windows(clips, 32, 100);
+  EXPECT_EQ(e.size(), 1u + 6u);  // 50 -> 1 window, 200 -> 6
+}
+
+TEST(TrainingData, WindowSubtitlesAreClippedWithTheirStartOffset) {
+  std::vector<MotionSubtitle> subs = {{1.0, 2.0, Region::kEyes, "The eyes widen.", 0},
+                                      {5.0, 6.0, Region::kNeck, "The head lifts", 0}};
+  auto w = window_subtitles(subs, 30.0, 45, 30);  // frames 45..75: the first subtitle is 30..60
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].begin, 0);
+  EXPECT_EQ(w[0].end, 15);
+  EXPECT_EQ(w[0].start_offset, -15);
+  EXPECT_EQ(w[0].region, Region::kEyes);
+}
+
+TEST(CheckpointFile, RoundTripsAndRefusesWrongOrCorruptFiles) {
+  auto dir = test::scratch_dir("checkpoint-file");
+  CheckpointFile f{{{"kind", "x"}, {"step", 3}}, std::string("\x01\x02weights", 9)};
+  write_checkpoint_file(dir / "a.t2s", f);
+  auto g = read_checkpoint_file(dir / "a.t2s");
+  EXPECT_EQ(g.header, f.header);
+  EXPECT_EQ(g.archive, f.archive);
+  std::string bytes = test::read_file(dir / "a.t2s");
+  auto expect_refused = [&](const std::string& content, const std::string& what) {
+    test::write_file(dir / "b.t2s", content);
+    try {
+      read_checkpoint_file(dir / "b.t2s");
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() - 2] ^= 0x40;
+  expect_refused(flipped, "checksum");
+  expect_refused(bytes.substr(0, bytes.size() - 3), "truncated");
+  expect_refused("PK\x03\x04 this is a zip", "not a think2sing checkpoint");
+  std::string v2 = bytes;
+  v2[8] = 2;
+  expect_refused(v2, "format version 2");
+}
+
+}  // namespace
+}  // namespace t2s
