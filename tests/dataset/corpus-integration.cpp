@@ -2,9 +2,6 @@
 // `dataset build`, then `dataset stats`, on real Festival audio.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,32 +23,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ctest runs every test in its own process, possibly in parallel: the corpus is made once under
-// an exclusive file lock and reused while the binary that made it is unchanged.
+// ctest runs every test in its own process, possibly in parallel: the corpus is made once
+// (test::shared_test_data) and reused while the binary that made it is unchanged.
 class Corpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root = fs::path(T2S_TEST_WORK) / "corpus-integration";
-    fs::create_directories(root.parent_path());
-    const std::string stamp = std::to_string(fs::last_write_time(T2S_BINARY).time_since_epoch().count());
-    int lock = ::open((root.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(lock, LOCK_EX);
-    if (!fs::exists(root / "done") || test::read_file(root / "done") != stamp) {
-      fs::remove_all(root);
-      fs::create_directories(root);
-      for (const std::string& args : {"synth --songs 12 --seed 5 -o " + (root / "corpus").string(),
-                                      "dataset build " + (root / "corpus").string() + " -o " + (root / "data").string(),
-                                      "dataset stats " + (root / "data").string() + " -o " + (root / "stats").string()}) {
-        auto r = test::run_think2sing("-q " + args);
-        if (r.exit_code != 0) {
-          setup_error = "think2sing " + args + " failed: " + r.output;
-          break;
-        }
-      }
-      if (setup_error.empty()) test::write_file(root / "done", stamp);
-    }
-    ::flock(lock, LOCK_UN);
-    ::close(lock);
+    root = test::shared_test_data("corpus-integration",
+                                  {"synth --songs 12 --seed 5 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data",
+                                   "dataset stats {root}/data -o {root}/stats"},
+                                  &setup_error);
     if (setup_error.empty()) stats = nlohmann::json::parse(test::read_file(root / "stats" / "stats.json"));
   }
   void SetUp() override { ASSERT_TRUE(setup_error.empty()) << setup_error; }

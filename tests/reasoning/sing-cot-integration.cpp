@@ -25,27 +25,10 @@ namespace fs = std::filesystem;
 class SingCotCorpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root = fs::path(T2S_TEST_WORK) / "sing-cot-integration";
-    fs::create_directories(root.parent_path());
-    const std::string stamp = std::to_string(fs::last_write_time(T2S_BINARY).time_since_epoch().count());
-    int lock = ::open((root.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(lock, LOCK_EX);
-    if (!fs::exists(root / "done") || test::read_file(root / "done") != stamp) {
-      fs::remove_all(root);
-      fs::create_directories(root);
-      for (const std::string& args : {"synth --songs 24 --seed 11 -o " + (root / "corpus").string(),
-                                      "dataset build " + (root / "corpus").string() + " -o " + (root / "data").string(),
-                                      "index build " + (root / "data").string()}) {
-        auto r = test::run_think2sing("-q " + args);
-        if (r.exit_code != 0) {
-          setup_error = "think2sing " + args + " failed: " + r.output;
-          break;
-        }
-      }
-      if (setup_error.empty()) test::write_file(root / "done", stamp);
-    }
-    ::flock(lock, LOCK_UN);
-    ::close(lock);
+    root = test::shared_test_data("sing-cot-integration",
+                                  {"synth --songs 24 --seed 11 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data",
+                                   "index build {root}/data"},
+                                  &setup_error);
   }
   void SetUp() override { ASSERT_TRUE(setup_error.empty()) << setup_error; }
 

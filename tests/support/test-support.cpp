@@ -1,6 +1,9 @@
 #include "test-support.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -37,6 +40,32 @@ RunResult run_command(const std::string& command) {
 }
 
 RunResult run_think2sing(const std::string& args) { return run_command(std::string(T2S_BINARY) + " " + args); }
+
+std::filesystem::path shared_test_data(const std::string& name, const std::vector<std::string>& commands, std::string* error) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(T2S_TEST_WORK) / name;
+  fs::create_directories(root.parent_path());
+  const std::string stamp = std::to_string(fs::last_write_time(T2S_BINARY).time_since_epoch().count());
+  error->clear();
+  int lock = ::open((root.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+  ::flock(lock, LOCK_EX);
+  if (!fs::exists(root / "done") || read_file(root / "done") != stamp) {
+    fs::remove_all(root);
+    fs::create_directories(root);
+    for (std::string args : commands) {
+      for (std::size_t at; (at = args.find("{root}")) != std::string::npos;) args.replace(at, 6, root.string());
+      auto r = run_think2sing("-q " + args);
+      if (r.exit_code != 0) {
+        *error = "think2sing " + args + " failed: " + r.output;
+        break;
+      }
+    }
+    if (error->empty()) write_file(root / "done", stamp);
+  }
+  ::flock(lock, LOCK_UN);
+  ::close(lock);
+  return root;
+}
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

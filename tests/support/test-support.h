@@ -2,6 +2,7 @@
 // Helpers shared by the tests: scratch directories and running the real binary.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace t2s::test {
 
@@ -20,6 +21,12 @@ RunResult run_think2sing(const std::string& args);
 
 // Debian's interpreter, which has python3-numpy/scipy (a python3 earlier on PATH may not).
 inline constexpr const char* kPython = "/usr/bin/python3";
+
+// Test data made by think2sing commands once per build of the binary and shared by the parallel
+// ctest processes: under an exclusive file lock, runs each of `commands` (think2sing arguments in
+// which "{root}" stands for T2S_TEST_WORK/name) unless the folder was already made by this very
+// binary. Returns the folder; on a failing command returns it with `*error` set to its output.
+std::filesystem::path shared_test_data(const std::string& name, const std::vector<std::string>& commands, std::string* error);
 
 std::string read_file(const std::filesystem::path& path);
 void write_file(const std::filesystem::path& path, const std::string& bytes);

@@ -3,9 +3,7 @@
 // corrupt or mismatching checkpoints, and generation through the Generator API.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <unistd.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -56,23 +54,12 @@ class Train : public ::testing::Test {
       setup_error = e.what();
       return;
     }
-    // one uninterrupted reference run, shared by the ctest processes (file lock + binary stamp)
-    run = fs::path(T2S_TEST_WORK) / "train-integration" / "uninterrupted";
-    fs::create_directories(run.parent_path());
-    const std::string stamp = std::to_string(fs::last_write_time(T2S_BINARY).time_since_epoch().count()) + kArgs;
-    int lock = ::open((run.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(lock, LOCK_EX);
-    const fs::path done = run.string() + ".done";
-    if (!fs::exists(done) || test::read_file(done) != stamp) {
-      fs::remove_all(run);
-      auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + run.string() + kArgs);
-      if (r.exit_code != 0)
-        setup_error = "train failed: " + r.output;
-      else
-        test::write_file(done, stamp);
-    }
-    ::flock(lock, LOCK_UN);
-    ::close(lock);
+    // One uninterrupted reference run, shared by the ctest processes; the folder name carries the
+    // arguments so that a change of kArgs makes a new run.
+    const auto root = test::shared_test_data(
+        "train-integration-" + std::to_string(std::hash<std::string>{}(kArgs)),
+        {"--threads 1 train " + data.string() + " -o {root}/uninterrupted" + kArgs}, &setup_error);
+    run = root / "uninterrupted";
   }
   void SetUp() override { ASSERT_TRUE(setup_error.empty()) << setup_error; }
   static fs::path data, run;
