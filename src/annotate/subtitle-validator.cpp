@@ -9,16 +9,6 @@
 namespace t2s {
 namespace {
 
-double min_duration(const ValidationRules& r, Region region) {
-  switch (region) {
-    case Region::kEyebrows: return r.min_duration_eyebrows;
-    case Region::kEyes: return r.min_duration_eyes;
-    case Region::kMouth: return r.min_duration_mouth;
-    case Region::kNeck: return r.min_duration_neck;
-  }
-  return 0.0;
-}
-
 std::string seconds(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f s", s);
@@ -26,6 +16,16 @@ std::string seconds(double s) {
 }
 
 }  // namespace
+
+double ValidationRules::min_duration(Region region) const {
+  switch (region) {
+    case Region::kEyebrows: return min_duration_eyebrows;
+    case Region::kEyes: return min_duration_eyes;
+    case Region::kMouth: return min_duration_mouth;
+    case Region::kNeck: return min_duration_neck;
+  }
+  return 0.0;
+}
 
 std::vector<ValidationIssue> validate_subtitles(const std::vector<MotionSubtitle>& subs, const ValidationRules& rules) {
   std::vector<ValidationIssue> issues;
@@ -45,7 +45,7 @@ std::vector<ValidationIssue> validate_subtitles(const std::vector<MotionSubtitle
       add(s, "outside_clip", "interval " + format_srt_time(s.start) + " --> " + format_srt_time(s.end) +
                                  " lies outside the clip (0 to " + seconds(std::max(0.0, rules.duration)) + ")");
     }
-    double need = min_duration(rules, s.region);
+    double need = rules.min_duration(s.region);
     if (s.end - s.start + 1e-9 < need) {
       add(s, "too_short", "lasts " + seconds(s.end - s.start) + ", shorter than the minimum " + seconds(need) + " for " +
                               std::string(region_name(s.region)));

@@ -25,22 +25,6 @@ constexpr std::int64_t kProgressSteps = 1000;
 constexpr double kFineSilentGapS = 0.04;
 constexpr double kFineConsonantGapS = 0.08;
 
-// Decodes, resamples and runs the frame features, block by block.
-void run_front_end(AudioDecoder& decoder, FeatureExtractor& features, const Progress& progress) {
-  Resampler resampler(decoder.info().sample_rate, kAnalysisSampleRate);
-  std::vector<float> block, resampled;
-  const std::int64_t total = std::max<std::int64_t>(decoder.info().frames, 1);
-  bool more = true;
-  while (more) {
-    more = decoder.read_mono(block);
-    resampled.clear();
-    resampler.process(block, !more, resampled);
-    features.process(resampled.data(), resampled.size());
-    progress(std::min(decoder.position(), total) * kProgressSteps / total, kProgressSteps, "audio features");
-  }
-  features.finish();
-}
-
 // The end of the vocal activity that starts at or after `start` (untexted-unit rule).
 double activity_end_after(const std::vector<Phrase>& units, double start, double fallback) {
   for (const auto& u : units) {
@@ -106,7 +90,7 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
   FeatureExtractor features(options.fps);
   const bool own_beats = options.accompaniment.empty();
   const std::int64_t front_span = own_beats ? 950 : 800;
-  run_front_end(decoder, features, progress.slice(0, front_span, kProgressSteps));
+  extract_features(decoder, features, progress.slice(0, front_span, kProgressSteps), "audio features");
   a.duration = features.duration();
   a.hops = features.hops();
   a.frames = features.take_frames();

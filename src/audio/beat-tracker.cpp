@@ -147,19 +147,8 @@ double tempo_from_beats(const std::vector<double>& times) {
 
 Beats track_beats_file(const std::filesystem::path& path, const Progress& progress) {
   AudioDecoder decoder(path);
-  Resampler resampler(decoder.info().sample_rate, kAnalysisSampleRate);
   FeatureExtractor features(kDefaultMotionFps, PitchConfig{}, /*with_pitch=*/false);
-  std::vector<float> block, resampled;
-  const std::int64_t total = std::max<std::int64_t>(decoder.info().frames, 1);
-  bool more = true;
-  while (more) {
-    more = decoder.read_mono(block);
-    resampled.clear();
-    resampler.process(block, !more, resampled);
-    features.process(resampled.data(), resampled.size());
-    progress(std::min(decoder.position(), total), total, "beats");
-  }
-  features.finish();
+  extract_features(decoder, features, progress, "beats");
   std::vector<float> onset;
   onset.reserve(features.hops().size());
   for (const auto& h : features.hops()) onset.push_back(h.onset_strength);

@@ -1,6 +1,10 @@
 #include "think2sing/audio/feature-extractor.h"
 
+#include <algorithm>
+
+#include "think2sing/audio/audio-decoder.h"
 #include "think2sing/audio/loudness.h"
+#include "think2sing/audio/resampler.h"
 
 namespace t2s {
 
@@ -49,6 +53,21 @@ void FeatureExtractor::finish() {
   buffer_.resize(buffer_.size() + 2 * kHalfWindow, 0.0f);
   while (next_hop_ < hops) run_hop();
   frames_ = pooler_.finish(duration());
+}
+
+void extract_features(AudioDecoder& decoder, FeatureExtractor& features, const Progress& progress, std::string_view message) {
+  Resampler resampler(decoder.info().sample_rate, kAnalysisSampleRate);
+  std::vector<float> block, resampled;
+  const std::int64_t total = std::max<std::int64_t>(decoder.info().frames, 1);
+  bool more = true;
+  while (more) {
+    more = decoder.read_mono(block);
+    resampled.clear();
+    resampler.process(block, !more, resampled);
+    features.process(resampled.data(), resampled.size());
+    progress(std::min(decoder.position(), total), total, message);
+  }
+  features.finish();
 }
 
 }  // namespace t2s

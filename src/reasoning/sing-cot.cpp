@@ -42,16 +42,6 @@ bool is_eyes_closed(const MotionSubtitle& s) {
   return m && s.region == Region::kEyes && !m->kinds.empty() && m->kinds[0] == MotionKind::kEyeClose;
 }
 
-double min_duration(const ValidationRules& r, Region region) {
-  switch (region) {
-    case Region::kEyebrows: return r.min_duration_eyebrows;
-    case Region::kEyes: return r.min_duration_eyes;
-    case Region::kMouth: return r.min_duration_mouth;
-    case Region::kNeck: return r.min_duration_neck;
-  }
-  return 0.0;
-}
-
 int attribute_line(const SingCotInput& in, const MotionSubtitle& s) {
   if (s.line_number > 0 && s.line_number <= static_cast<int>(in.lines.size())) return s.line_number - 1;
   int best = -1;
@@ -251,7 +241,7 @@ std::vector<MotionSubtitle> repair_subtitles(std::vector<MotionSubtitle> subs, c
   std::vector<MotionSubtitle> out;
   for (std::size_t i = 0; i < trimmed.size(); ++i) {
     auto s = trimmed[i];
-    const double need = min_duration(rules, s.region) + 1e-6;
+    const double need = rules.min_duration(s.region) + 1e-6;
     if (s.end - s.start < need) {
       const bool next_same = i + 1 < trimmed.size() && trimmed[i + 1].region == s.region;
       const double limit_after = next_same ? trimmed[i + 1].start : rules.duration > 0.0 ? rules.duration : s.start + need;

@@ -17,6 +17,8 @@ struct ValidationRules {
   double min_duration_eyes = 0.5;
   double min_duration_mouth = 0.2;
   double min_duration_neck = 0.5;
+
+  double min_duration(Region region) const;
 };
 
 struct ValidationIssue {

@@ -7,12 +7,14 @@
 // Memory: a window of 1024 samples plus the outputs (a few hundred bytes per second).
 // Not thread-safe per object.
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/audio/mel-spectrogram.h"
 #include "think2sing/audio/onset-strength.h"
 #include "think2sing/audio/pitch-tracker.h"
+#include "think2sing/core/progress.h"
 
 namespace t2s {
 
@@ -50,5 +52,11 @@ class FeatureExtractor {
   std::vector<HopFeature> hops_;
   FrameFeatures frames_;
 };
+
+class AudioDecoder;
+
+// Decodes `decoder` to its end, resamples to kAnalysisSampleRate and feeds `features`, block by
+// block (memory stays at one block), then finishes `features`. Reports decoded samples of the file's total as progress.
+void extract_features(AudioDecoder& decoder, FeatureExtractor& features, const Progress& progress, std::string_view message);
 
 }  // namespace t2s
