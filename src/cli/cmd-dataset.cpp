@@ -1,6 +1,5 @@
 // think2sing dataset build|merge|stats|import: the training dataset and its index.
 #include <cstdio>
-#include <thread>
 
 #include "commands.h"
 #include "options.h"
@@ -25,11 +24,6 @@ struct DatasetOptions {
   std::uint64_t seed = 0;
   double fps = 30.0;
 };
-
-int worker_threads() {
-  int t = ui_settings().threads > 0 ? ui_settings().threads : static_cast<int>(std::thread::hardware_concurrency());
-  return std::max(1, t);
-}
 
 void run_build(const DatasetOptions& o) {
   DatasetBuildOptions b;

@@ -1,6 +1,4 @@
 // think2sing synth: the Festival-sung synthetic corpus with ground-truth motion.
-#include <thread>
-
 #include "commands.h"
 #include "options.h"
 #include "progress-bar.h"
@@ -22,8 +20,7 @@ void run_synth(const SynthOptions& o) {
   c.singers = o.singers;
   c.seed = o.seed;
   c.output = o.output;
-  int threads = ui_settings().threads > 0 ? ui_settings().threads : static_cast<int>(std::thread::hardware_concurrency());
-  c.threads = std::max(1, threads);
+  c.threads = worker_threads();
   ProgressBar bar("synth", "songs");
   auto summary = synthesize_corpus(c, bar.progress());
   bar.finish();

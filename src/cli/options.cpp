@@ -1,10 +1,18 @@
 #include "options.h"
 
+#include <algorithm>
+#include <thread>
+
 namespace t2s::cli {
 
 UiSettings& ui_settings() {
   static UiSettings settings;
   return settings;
+}
+
+int worker_threads() {
+  int t = ui_settings().threads > 0 ? ui_settings().threads : static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, t);
 }
 
 CLI::Option* add_output_option(CLI::App* app, std::string* value, const std::string& what, bool required) {

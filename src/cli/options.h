@@ -16,6 +16,9 @@ struct UiSettings {
 };
 UiSettings& ui_settings();
 
+// Worker threads for the CLI's parallel jobs: --threads when set, else every core (at least 1).
+int worker_threads();
+
 CLI::Option* add_output_option(CLI::App* app, std::string* value, const std::string& what, bool required = true);
 CLI::Option* add_audio_input(CLI::App* app, std::string* value);  // positional, existing file
 CLI::Option* add_motion_input(CLI::App* app, std::string* value);  // positional, existing .npz
