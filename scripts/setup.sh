@@ -25,6 +25,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-scipy ffmpeg
   # singing voice for the synthetic corpus and the test songs
   festival festvox-kallpc16k
+  # glTF export checks (tests/export/js: glTF-Validator, three.js in headless Chromium; node >= 20)
+  nodejs chromium
 )
 
 as_root() {
@@ -86,3 +88,14 @@ if [ -e "$openblas" ]; then
     fi
   fi
 fi
+
+# npm packages of the browser-side checks (glTF-Validator, three.js, playwright-core), pinned by
+# package-lock.json; `npm ci` only when the lock changed since the last install.
+root="$(cd "$(dirname "$0")/.." && pwd)"
+for js in "$root/tests/export/js"; do
+  if [ ! -f "$js/node_modules/.package-lock.json" ] || ! cmp -s "$js/package-lock.json" "$js/node_modules/.t2s-installed-lock"; then
+    echo "setup: npm ci in ${js#"$root"/}" >&2
+    npm ci --prefix "$js" --no-audit --no-fund --loglevel=error
+    cp "$js/package-lock.json" "$js/node_modules/.t2s-installed-lock"
+  fi
+done

@@ -1,7 +1,16 @@
 // think2sing export: motion.npz -> glb | livelink | npz | obj-seq.
+#include <chrono>
+
 #include "commands.h"
 #include "options.h"
+#include "progress-bar.h"
+#include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/export/gltf-export.h"
+#include "think2sing/export/livelink-csv.h"
+#include "think2sing/export/obj-sequence.h"
+#include "think2sing/head/builtin-head.h"
+#include "think2sing/head/head-model.h"
 #include "think2sing/motion/motion-file.h"
 
 namespace t2s::cli {
@@ -13,14 +22,62 @@ struct ExportOptions {
   std::string output;
 };
 
+bool is_flame(const std::string& id) { return id.rfind("flame", 0) == 0; }
+
+// The head to export with: --head when given (it must be the motion's kind of head), else the
+// head the motion names.
+std::shared_ptr<const HeadModel> export_head(const ExportOptions& o, const MotionSequence& motion) {
+  const std::string& made_for = motion.head_model;
+  if (o.head.empty()) {
+    if (made_for == kBuiltinHeadId || (made_for.rfind("flame:", 0) == 0 && made_for.size() > 6)) {
+      return load_head_model(made_for);
+    }
+    if (made_for == "unknown") {
+      throw UserError("'" + o.motion + "' does not name its head model: pass --head " + std::string(kBuiltinHeadId) +
+                      " or --head flame:PATH.npz");
+    }
+    if (is_flame(made_for)) {
+      throw UserError("'" + o.motion + "' was made for FLAME head '" + made_for +
+                      "': pass the FLAME model with --head flame:PATH.npz (see docs/HEAD.md)");
+    }
+    throw UserError("'" + o.motion + "' names head '" + made_for + "', which think2sing cannot load: pass --head " +
+                    std::string(kBuiltinHeadId) + " or --head flame:PATH.npz");
+  }
+  auto head = load_head_model(o.head);
+  const bool compatible = made_for == "unknown" || made_for == head->id() || (is_flame(made_for) && is_flame(head->id()));
+  if (!compatible) {
+    throw UserError("'" + o.motion + "' was made for head '" + made_for + "', not '" + head->id() +
+                    "': leave out --head, or give a motion made for that head");
+  }
+  return head;
+}
+
 void run_export(const ExportOptions& o) {
-  if (o.format != "npz") not_built("export --format " + o.format);
-  // npz -> npz normalises any accepted motion file (float64, missing optional keys) into the
-  // canonical layout of docs/FORMATS.md.
   MotionSequence motion = read_motion(o.motion);
-  write_motion(o.output, motion);
-  log_info("wrote {} ({} frames at {} fps, {} expression coefficients)", o.output, motion.frames(), motion.fps,
-           motion.num_expressions);
+  if (o.format == "npz") {
+    // npz -> npz normalises any accepted motion file (float64, missing optional keys) into the
+    // canonical layout of docs/FORMATS.md.
+    write_motion(o.output, motion);
+    log_info("wrote {} ({} frames at {} fps, {} expression coefficients)", o.output, motion.frames(), motion.fps,
+             motion.num_expressions);
+    return;
+  }
+  const auto head = export_head(o, motion);
+  const auto start = std::chrono::steady_clock::now();
+  if (o.format == "glb") {
+    write_glb(o.output, motion, *head);
+  } else if (o.format == "livelink") {
+    write_livelink_csv(o.output, motion, *head);
+  } else if (o.format == "obj-seq") {
+    ProgressBar bar("export obj-seq", "frames");
+    write_obj_sequence(o.output, motion, *head, bar.progress());
+    bar.finish();
+  } else {
+    throw UserError("unknown export format '" + o.format + "'");
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log_info("wrote {} ({}, {} frames at {} fps, head {}, {:.2f} s)", o.output, o.format, motion.frames(), motion.fps,
+           head->id(), seconds);
 }
 }  // namespace
 
@@ -28,8 +85,14 @@ void add_export_command(CLI::App& root, CommandRegistry& registry) {
   auto o = std::make_shared<ExportOptions>();
   auto* cmd = root.add_subcommand("export", "Motion -> glTF binary, Live Link Face CSV, canonical npz, or OBJ sequence");
   add_motion_input(cmd, &o->motion);
-  cmd->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"glb", "livelink", "npz", "obj-seq"}));
-  add_head_option(cmd, &o->head);
+  cmd->add_option("--format", o->format,
+                  "Output format: glb (skinned, morphing head + animation; glTF 2.0), livelink (Live Link Face CSV "
+                  "for Unreal; built-in head only), npz (canonical motion file), obj-seq (one OBJ per frame into "
+                  "the directory -o)")
+      ->check(CLI::IsMember({"glb", "livelink", "npz", "obj-seq"}))
+      ->capture_default_str();
+  add_head_option(cmd, &o->head)->description(
+      "Head model: t2s-head-v1 (built in) or flame:PATH.npz; default: the head the motion names");
   add_output_option(cmd, &o->output, "file (or directory for obj-seq)");
   registry.add(cmd, [o] { run_export(*o); });
 }

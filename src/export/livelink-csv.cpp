@@ -1,0 +1,118 @@
+#include "think2sing/export/livelink-csv.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <map>
+
+#include "motion-head-check.h"
+#include "think2sing/core/atomic-file.h"
+#include "think2sing/core/error.h"
+#include "think2sing/head/builtin-head.h"
+#include "think2sing/motion/rotation.h"
+
+namespace t2s {
+namespace {
+
+// Head angles (radians) of R = Ry(yaw) * Rx(pitch) * Rz(roll), row-major R: yaw about the
+// vertical axis (positive turns the face towards its left, +x), pitch about the turned x axis
+// (positive tips the face down), roll about the face's forward axis (positive raises its left
+// side, tilting it towards its right shoulder).
+std::array<double, 3> yaw_pitch_roll(const std::array<float, 9>& r) {
+  const double pitch = std::asin(std::clamp(-double(r[5]), -1.0, 1.0));
+  const double yaw = std::atan2(double(r[2]), double(r[8]));
+  const double roll = std::atan2(double(r[3]), double(r[4]));
+  return {yaw, pitch, roll};
+}
+
+std::array<float, 9> multiply(const std::array<float, 9>& a, const std::array<float, 9>& b) {
+  std::array<float, 9> c{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) c[i * 3 + j] += a[i * 3 + k] * b[k * 3 + j];
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+const std::array<std::string_view, kLiveLinkColumns>& livelink_columns() {
+  // The header of the Live Link Face app's CSV recordings, in its order and spelling.
+  static const std::array<std::string_view, kLiveLinkColumns> kColumns = {
+      "EyeBlinkLeft", "EyeLookDownLeft", "EyeLookInLeft", "EyeLookOutLeft", "EyeLookUpLeft", "EyeSquintLeft",
+      "EyeWideLeft", "EyeBlinkRight", "EyeLookDownRight", "EyeLookInRight", "EyeLookOutRight", "EyeLookUpRight",
+      "EyeSquintRight", "EyeWideRight", "JawForward", "JawRight", "JawLeft", "JawOpen", "MouthClose", "MouthFunnel",
+      "MouthPucker", "MouthRight", "MouthLeft", "MouthSmileLeft", "MouthSmileRight", "MouthFrownLeft",
+      "MouthFrownRight", "MouthDimpleLeft", "MouthDimpleRight", "MouthStretchLeft", "MouthStretchRight",
+      "MouthRollLower", "MouthRollUpper", "MouthShrugLower", "MouthShrugUpper", "MouthPressLeft", "MouthPressRight",
+      "MouthLowerDownLeft", "MouthLowerDownRight", "MouthUpperUpLeft", "MouthUpperUpRight", "BrowDownLeft",
+      "BrowDownRight", "BrowInnerUp", "BrowOuterUpLeft", "BrowOuterUpRight", "CheekPuff", "CheekSquintLeft",
+      "CheekSquintRight", "NoseSneerLeft", "NoseSneerRight", "TongueOut", "HeadYaw", "HeadPitch", "HeadRoll",
+      "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll", "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
+  return kColumns;
+}
+
+std::string livelink_timecode(std::size_t frame, float fps) {
+  const double rate = std::max(1.0, std::round(double(fps)));
+  // Position in frames of the timecode rate; exact for integer fps.
+  const double x = static_cast<double>(frame) * rate / fps;
+  const double whole = std::floor(x + 1e-6);
+  const auto total = static_cast<long long>(whole);
+  const int sub = std::min(999, static_cast<int>(std::lround(std::max(0.0, x - whole) * 1000.0)));
+  const auto r = static_cast<long long>(rate);
+  const long long seconds = total / r;
+  return fmt::format("{:02d}:{:02d}:{:02d}:{:02d}.{:03d}", seconds / 3600, (seconds / 60) % 60, seconds % 60, total % r,
+                     sub);
+}
+
+void write_livelink_csv(const std::filesystem::path& out, const MotionSequence& motion, const HeadModel& head) {
+  if (head.expression_names().empty()) {
+    throw UserError(fmt::format("Live Link export needs a head with ARKit blendshapes, the built-in head ({}); head '{}' "
+                                "has an unnamed expression basis (FLAME). Export glb or obj-seq instead",
+                                kBuiltinHeadId, head.id()));
+  }
+  check_motion_for_head(motion, head);
+  const auto& columns = livelink_columns();
+  const auto& names = head.expression_names();
+  // Column -> expression coefficient of the motion (ARKit camelCase = Live Link name with a
+  // lower-case first letter), or -1.
+  std::array<int, kLiveLinkBlendShapes> source;
+  source.fill(-1);
+  for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
+    std::string arkit(columns[c]);
+    arkit[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(arkit[0])));
+    for (std::size_t k = 0; k < motion.num_expressions; ++k) {
+      if (names[k] == arkit) source[c] = static_cast<int>(k);
+    }
+  }
+  constexpr std::size_t kJawOpen = 17, kHeadYaw = 52;
+  const bool jaw_from_pose = source[kJawOpen] < 0;
+
+  std::string text = "Timecode,BlendShapeCount";
+  for (auto c : columns) fmt::format_to(std::back_inserter(text), ",{}", c);
+  text += '\n';
+  const std::size_t e = motion.num_expressions;
+  std::array<double, kLiveLinkColumns> row;
+  for (std::size_t t = 0; t < motion.frames(); ++t) {
+    row.fill(0.0);
+    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
+      if (source[c] >= 0) row[c] = motion.expression[t * e + static_cast<std::size_t>(source[c])];
+    }
+    const HeadPose pose = HeadModel::frame_pose(motion, t, {});
+    if (jaw_from_pose) row[kJawOpen] = pose.jaw[0] / kLiveLinkJawOpenRadians;
+    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) row[c] = std::clamp(row[c], 0.0, 1.0);
+    const auto head_angles = yaw_pitch_roll(multiply(rodrigues(pose.global), rodrigues(pose.neck)));
+    std::copy(head_angles.begin(), head_angles.end(), row.begin() + kHeadYaw);
+    // Eye yaw/pitch/roll stay 0: motions carry no gaze.
+    text += livelink_timecode(t, motion.fps);
+    fmt::format_to(std::back_inserter(text), ",{}", kLiveLinkColumns);
+    for (double x : row) fmt::format_to(std::back_inserter(text), ",{:.6f}", std::abs(x) < 5e-7 ? 0.0 : x);
+    text += '\n';
+  }
+  write_file_atomic(out, text);
+}
+
+}  // namespace t2s

@@ -1,0 +1,221 @@
+// `think2sing export` end to end: the real binary on a sung-looking motion, then the glb checked
+// by Khronos' glTF-Validator and played by three.js (GLTFLoader + AnimationMixer) in headless
+// Chromium, and compared with the OBJ frames of the same motion (HeadModel::vertices()).
+// Needs node, the npm packages of tests/export/js (npm ci) and Debian's chromium; fails (does not
+// skip) with the command to run when one is missing.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "export-fixtures.h"
+#include "glb-reader.h"
+#include "test-support.h"
+#include "think2sing/export/livelink-csv.h"
+#include "think2sing/export/obj-sequence.h"
+#include "think2sing/motion/motion-file.h"
+
+namespace t2s {
+namespace {
+
+const std::filesystem::path kJsDir = std::filesystem::path(T2S_SOURCE_DIR) / "tests" / "export" / "js";
+
+// Empty when node, the npm packages and chromium are all there; else what to run.
+std::string missing_tools() {
+  if (test::run_command("node --version").exit_code != 0) return "node is not installed: apt-get install -y nodejs npm";
+  for (const char* pkg : {"gltf-validator", "three", "playwright-core"}) {
+    if (!std::filesystem::exists(kJsDir / "node_modules" / pkg / "package.json")) {
+      return std::string("npm package '") + pkg + "' is missing: run `npm ci --prefix " + kJsDir.string() + "`";
+    }
+  }
+  if (!std::filesystem::exists("/usr/bin/chromium")) return "chromium is missing: run `apt-get install -y chromium` (scripts/setup.sh)";
+  return {};
+}
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+// The OBJ frame's vertices [V * 3].
+std::vector<double> obj_vertices(const std::filesystem::path& path) {
+  std::vector<double> v;
+  std::stringstream ss(test::read_file(path));
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::stringstream ls(line.substr(2));
+    double x, y, z;
+    ls >> x >> y >> z;
+    v.insert(v.end(), {x, y, z});
+  }
+  return v;
+}
+
+double max_distance(const std::vector<double>& a, const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i + 2 < std::min(a.size(), b.size()); i += 3) {
+    worst = std::max(worst, std::sqrt((a[i] - b[i]) * (a[i] - b[i]) + (a[i + 1] - b[i + 1]) * (a[i + 1] - b[i + 1]) +
+                                      (a[i + 2] - b[i + 2]) * (a[i + 2] - b[i + 2])));
+  }
+  return worst;
+}
+
+class ExportCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    motion_ = test::singing_motion(4.0, 30.0f);
+    write_motion(dir_ / "motion.npz", motion_);
+  }
+  // Runs node SCRIPT ARGS in tests/export/js; fails the test with the command to run if tools lack.
+  test::RunResult node(const std::string& script, const std::string& args) {
+    return test::run_command("cd " + q(kJsDir) + " && node " + script + " " + args + " 2>&1");
+  }
+  // `think2sing export MOTION EXTRA` as glb into `glb` and as obj-seq into dir_/obj.
+  bool export_glb_and_obj(const std::filesystem::path& motion, const std::string& extra, const std::filesystem::path& glb) {
+    for (const auto& [format, out] : {std::pair{"glb", glb}, std::pair{"obj-seq", dir_ / "obj"}}) {
+      const auto r = test::run_think2sing("export " + q(motion) + " --format " + format + extra + " -o " + q(out));
+      if (r.exit_code != 0) {
+        ADD_FAILURE() << format << ": " << r.output;
+        return false;
+      }
+    }
+    return true;
+  }
+  // Khronos glTF-Validator's report on `glb`, which must have no errors and no warnings (the
+  // messages are listed on failure).
+  nlohmann::json validate(const std::filesystem::path& glb) {
+    const auto r = node("validate.mjs", q(glb));
+    if (r.exit_code != 0) {
+      ADD_FAILURE() << r.output;
+      return nlohmann::json::object();
+    }
+    auto report = nlohmann::json::parse(r.output);
+    EXPECT_EQ(report["numErrors"], 0) << report["messages"].dump(1);
+    EXPECT_EQ(report["numWarnings"], 0) << report["messages"].dump(1);
+    return report;
+  }
+  std::filesystem::path dir_;
+  MotionSequence motion_;
+};
+
+TEST_F(ExportCli, GlbPassesGltfValidatorAndPlaysInThreeJs) {
+  const std::string missing = missing_tools();
+  ASSERT_TRUE(missing.empty()) << missing;
+  const auto glb = dir_ / "motion.glb";
+  ASSERT_TRUE(export_glb_and_obj(dir_ / "motion.npz", "", glb));
+  const auto report = validate(glb);
+  ASSERT_FALSE(report.empty());
+  RecordProperty("validator", report["validatorVersion"].get<std::string>() + ": " + std::to_string(report["numErrors"].get<int>()) +
+                                  " errors, " + std::to_string(report["numWarnings"].get<int>()) + " warnings, " +
+                                  std::to_string(report["numInfos"].get<int>()) + " infos, " +
+                                  std::to_string(report["numHints"].get<int>()) + " hints");
+  EXPECT_EQ(report["info"]["animationCount"], 1);
+  EXPECT_EQ(report["info"]["hasMorphTargets"], true);
+  EXPECT_EQ(report["info"]["hasSkins"], true);
+
+  // The jaw opens fully (0.3 rad) at t = 1/3 s + k 4/3 s: frame 50 (t = 5/3 s) is a peak.
+  const std::size_t peak = 50, other = 77;
+  ASSERT_NEAR(motion_.jaw_pose[peak * 3], 0.3f, 1e-4f);
+  const std::string times = std::to_string(peak / 30.0) + "," + std::to_string(other / 30.0) + ",0.5";
+  const auto out = dir_ / "three.json";
+  const auto r = node("three-check.mjs", q(glb) + " " + times + " " + q(out) + " " + q(dir_ / "three.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto three = nlohmann::json::parse(test::read_file(out));
+  EXPECT_TRUE(three["pageErrors"].empty()) << three["pageErrors"].dump();
+  EXPECT_EQ(three["morphTargets"], motion_.num_expressions);
+  EXPECT_NEAR(three["duration"].get<double>(), (motion_.frames() - 1) / 30.0, 1e-5);
+
+  const auto head = make_builtin_head();
+  const int smile = test::expression_index(*head, "mouthSmileLeft");
+  const std::size_t e = motion_.num_expressions;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::size_t t = s == 0 ? peak : other;
+    const auto& sample = three["samples"][s];
+    // The morph influence the mixer set is the motion's coefficient.
+    EXPECT_NEAR(sample["morph"]["mouthSmileLeft"].get<double>(), motion_.expression[t * e + smile], 1e-4) << "frame " << t;
+    EXPECT_NEAR(sample["morph"]["browInnerUp"].get<double>(),
+                motion_.expression[t * e + test::expression_index(*head, "browInnerUp")], 1e-4);
+    // The jaw bone turned by the jaw pose about x.
+    const auto jq = sample["bones"]["jaw"].get<std::vector<double>>();
+    EXPECT_NEAR(2.0 * std::asin(jq[0]), motion_.jaw_pose[t * 3], 1e-4) << "frame " << t;
+    EXPECT_NEAR(jq[1], 0.0, 1e-6);
+    EXPECT_NEAR(jq[2], 0.0, 1e-6);
+    // three.js' CPU skinning of every vertex equals the head's own evaluation (OBJ frame).
+    const double err = max_distance(sample["vertices"].get<std::vector<double>>(), obj_vertices(dir_ / "obj" / obj_frame_name(t)));
+    EXPECT_LT(err, 1e-5) << "frame " << t << ": three.js vertices differ by " << err * 1e3 << " mm";
+    RecordProperty("three_max_vertex_error_mm_frame_" + std::to_string(t), std::to_string(err * 1e3));
+  }
+  // Between keyframes (t = 0.5 s = frame 15 exactly) too.
+  EXPECT_NEAR(three["samples"][2]["morph"]["mouthSmileLeft"].get<double>(), motion_.expression[15 * e + smile], 1e-4);
+}
+
+TEST_F(ExportCli, FlameHeadGlbValidatesAndSkinsWithMovingJoints) {
+  const std::string missing = missing_tools();
+  ASSERT_TRUE(missing.empty()) << missing;
+  const auto flame = dir_ / "flame.npz";
+  test::write_flame_npz(flame, test::flame_like_data(false));
+  MotionSequence m = motion_;
+  m.expression_names.clear();
+  m.head_model = "flame2020";
+  write_motion(dir_ / "flame-motion.npz", m);
+  // The motion names a FLAME head: without --head flame:PATH there is nothing to load.
+  auto r = test::run_think2sing("export " + q(dir_ / "flame-motion.npz") + " --format glb -o " + q(dir_ / "x.glb"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--head flame:"), std::string::npos) << r.output;
+  const auto glb = dir_ / "flame.glb";
+  ASSERT_TRUE(export_glb_and_obj(dir_ / "flame-motion.npz", " --head flame:" + flame.string(), glb));
+  ASSERT_FALSE(validate(glb).empty());
+
+  const auto out = dir_ / "three.json";
+  r = node("three-check.mjs", q(glb) + " " + std::to_string(50 / 30.0) + " " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto three = nlohmann::json::parse(test::read_file(out));
+  EXPECT_TRUE(three["samples"][0]["morph"].contains("exp_000"));
+  const double err = max_distance(three["samples"][0]["vertices"].get<std::vector<double>>(), obj_vertices(dir_ / "obj" / obj_frame_name(50)));
+  EXPECT_LT(err, 1e-5) << "three.js vertices differ by " << err * 1e3 << " mm";
+}
+
+TEST_F(ExportCli, LiveLinkAndObjSequenceAndHeadChecks) {
+  auto r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format livelink -o " + q(dir_ / "take.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::stringstream csv(test::read_file(dir_ / "take.csv"));
+  std::size_t lines = 0;
+  for (std::string line; std::getline(csv, line);) {
+    if (lines == 0) {
+      EXPECT_EQ(line.rfind("Timecode,BlendShapeCount,EyeBlinkLeft,", 0), 0u) << line;
+    }
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 62) << "line " << lines;
+    ++lines;
+  }
+  EXPECT_EQ(lines, motion_.frames() + 1);
+
+  r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format obj-seq -o " + q(dir_ / "obj"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& f : std::filesystem::directory_iterator(dir_ / "obj")) ++files;
+  EXPECT_EQ(files, motion_.frames());
+
+  // A FLAME head: Live Link refuses; a built-in motion with a FLAME head is a mismatch.
+  const auto flame = dir_ / "flame.npz";
+  test::write_flame_npz(flame, test::flame_like_data(false));
+  r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format glb --head flame:" + flame.string() + " -o " + q(dir_ / "m.glb"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("was made for head 't2s-head-v1'"), std::string::npos) << r.output;
+  MotionSequence m = motion_;
+  m.expression_names.clear();
+  m.head_model = "unknown";
+  write_motion(dir_ / "unknown.npz", m);
+  r = test::run_think2sing("export " + q(dir_ / "unknown.npz") + " --format livelink --head flame:" + flame.string() + " -o " +
+                           q(dir_ / "f.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("needs a head with ARKit blendshapes"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "f.csv"));
+  r = test::run_think2sing("export " + q(dir_ / "unknown.npz") + " --format glb -o " + q(dir_ / "u.glb"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--head"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace t2s
