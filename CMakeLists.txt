@@ -30,12 +30,13 @@ pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale libswresample)
 
 # ---- the library: one folder per pipeline stage under src/ ----
 # Sources that need libtorch live in folders listed in T2S_TORCH_STAGES and are
 # built into a separate library so that the rest compiles fast.
-set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval retrieval reasoning)
-set(T2S_TORCH_STAGES runtime model train)
+set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval retrieval reasoning export)
+set(T2S_TORCH_STAGES runtime model train pipeline)
 # Development aid: leave stages out of a build (e.g. one being rewritten): -DT2S_EXCLUDE_STAGES=audio
 set(T2S_EXCLUDE_STAGES "" CACHE STRING "Stages (src/ and tests/ folders) to leave out of this build")
 list(REMOVE_ITEM T2S_STAGES ${T2S_EXCLUDE_STAGES})
@@ -53,7 +54,7 @@ target_compile_definitions(think2sing_lib PUBLIC
   THINK2SING_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(think2sing_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
   PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F Eigen3::Eigen SQLite::SQLite3
-  PkgConfig::HTTPLIB)
+  PkgConfig::HTTPLIB PkgConfig::LIBAV)
 
 set(T2S_TORCH_SOURCES)
 foreach(stage ${T2S_TORCH_STAGES})
