@@ -91,8 +91,7 @@ void add_export_command(CLI::App& root, CommandRegistry& registry) {
                   "the directory -o)")
       ->check(CLI::IsMember({"glb", "livelink", "npz", "obj-seq"}))
       ->capture_default_str();
-  add_head_option(cmd, &o->head)->description(
-      "Head model: t2s-head-v1 (built in) or flame:PATH.npz; default: the head the motion names");
+  add_head_option(cmd, &o->head);  // empty: the head the motion names
   add_output_option(cmd, &o->output, "file (or directory for obj-seq)");
   registry.add(cmd, [o] { run_export(*o); });
 }

@@ -11,8 +11,9 @@ namespace {
 
 constexpr float kPi = 3.14159265f;
 
-Camera camera_for(GalleryView view) {
-  // Frames the built-in head's 0.33 m from the neck base to the top of the skull.
+}  // namespace
+
+Camera gallery_camera(GalleryView view) {
   const float azimuth = view == GalleryView::kFront ? 0.0f : (view == GalleryView::kThreeQuarter ? -38.0f : -90.0f);
   const float a = azimuth * kPi / 180.0f, distance = 1.25f;
   Camera c;
@@ -21,8 +22,6 @@ Camera camera_for(GalleryView view) {
   c.fov_y_degrees = 16.0f;
   return c;
 }
-
-}  // namespace
 
 std::vector<GalleryPose> gallery_poses(const HeadModel& head) {
   std::vector<GalleryPose> all;
@@ -69,13 +68,13 @@ RgbImage render_head(const HeadModel& head, const std::vector<float>& colors, co
   head.vertices(pose.pose, psi.data(), psi.size(), nullptr, 0, verts.data());
 
   Rasterizer r(size, size, 3);
-  r.clear({0.30f, 0.32f, 0.36f}, {0.07f, 0.075f, 0.085f});
+  r.clear(kBackdropTop, kBackdropBottom);
   MeshView mesh;
   mesh.positions = verts.data();
   mesh.num_vertices = head.num_vertices();
   mesh.faces = &head.faces();
   mesh.colors = colors.empty() ? nullptr : colors.data();
-  r.draw(mesh, camera_for(view), Lighting::studio());
+  r.draw(mesh, gallery_camera(view), Lighting::studio());
   return r.resolve();
 }
 

@@ -1,6 +1,7 @@
 #include "think2sing/render/rasterizer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +23,44 @@ Vec3f normalized(const Vec3f& a) {
 float srgb(float linear) {
   const float c = std::clamp(linear, 0.0f, 1.0f);
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+float srgb_to_linear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+
+// 8-bit sRGB encoding without a pow per pixel: the linear values at which lround(255 * srgb(x))
+// steps from k - 1 to k (found by bisection), and per bucket of linear values the code at its
+// lower edge; a lookup then moves up at most a step or two. Exactly lround(255 * srgb(x)).
+struct SrgbEncoder {
+  static constexpr int kBuckets = 4096;
+  std::array<float, 257> threshold{};  // [k]: smallest x giving k; [0] = 0, [256] = +inf
+  std::array<std::uint8_t, kBuckets + 1> bucket{};
+  SrgbEncoder() {
+    for (int k = 1; k < 256; ++k) {
+      float lo = srgb_to_linear((k - 1.0f) / 255.0f), hi = srgb_to_linear(k / 255.0f);
+      for (int it = 0; it < 40; ++it) {
+        const float mid = 0.5f * (lo + hi);
+        (std::lround(255.0f * srgb(mid)) >= k ? hi : lo) = mid;
+      }
+      threshold[static_cast<std::size_t>(k)] = hi;
+    }
+    threshold[256] = std::numeric_limits<float>::infinity();
+    for (int b = 0; b <= kBuckets; ++b) bucket[static_cast<std::size_t>(b)] = slow(static_cast<float>(b) / kBuckets);
+  }
+  std::uint8_t slow(float linear) const {
+    return static_cast<std::uint8_t>(std::upper_bound(threshold.begin() + 1, threshold.end() - 1, linear) - threshold.begin() - 1);
+  }
+  std::uint8_t operator()(float linear) const {
+    if (!(linear > 0.0f)) return 0;
+    if (linear >= 1.0f) return 255;
+    int k = bucket[static_cast<std::size_t>(linear * kBuckets)];
+    while (linear >= threshold[static_cast<std::size_t>(k) + 1]) ++k;
+    return static_cast<std::uint8_t>(k);
+  }
+};
+
+const SrgbEncoder& srgb_encoder() {
+  static const SrgbEncoder encoder;
+  return encoder;
 }
 
 struct ScreenVertex {
@@ -99,23 +138,38 @@ void Rasterizer::draw(const MeshView& mesh, const Camera& camera, const Lighting
     halfway.push_back(normalized(sub(light_dirs.back(), fwd)));
   }
 
-  for (const auto& f : faces) {
+  // Pass 1, visibility: the nearest face of each sample and its perspective-correct barycentric
+  // weights. Shading waits for pass 2, so hidden surfaces (the far side of a closed head) cost no
+  // lighting.
+  face_.assign(depth_.size(), -1);
+  weights_.resize(depth_.size() * 2);
+  int bx0 = w_, by0 = h_, bx1 = -1, by1 = -1;  // the samples this call may have written
+  for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+    const auto& f = faces[fi];
     const ScreenVertex& a = sv[static_cast<std::size_t>(f[0])];
     const ScreenVertex& b = sv[static_cast<std::size_t>(f[1])];
     const ScreenVertex& c = sv[static_cast<std::size_t>(f[2])];
     if (a.depth <= 0.0f || b.depth <= 0.0f || c.depth <= 0.0f) continue;
     const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     if (std::abs(area) < 1e-12f) continue;
+    // Screen y points down, so a face counter-clockwise towards the camera has a negative area.
+    if (mesh.cull_back_faces && area > 0.0f) continue;
+    const float inv_area = 1.0f / area;
     const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))));
     const int x1 = std::min(w_ - 1, static_cast<int>(std::ceil(std::max({a.x, b.x, c.x}))));
     const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
     const int y1 = std::min(h_ - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
+    if (x0 > x1 || y0 > y1) continue;
+    bx0 = std::min(bx0, x0);
+    by0 = std::min(by0, y0);
+    bx1 = std::max(bx1, x1);
+    by1 = std::max(by1, y1);
     for (int y = y0; y <= y1; ++y) {
       const float py = static_cast<float>(y) + 0.5f;
       for (int x = x0; x <= x1; ++x) {
         const float px = static_cast<float>(x) + 0.5f;
-        float w0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) / area;
-        float w1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) / area;
+        float w0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv_area;
+        float w1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv_area;
         float w2 = 1.0f - w0 - w1;
         if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
         // Perspective-correct weights.
@@ -127,48 +181,80 @@ void Rasterizer::draw(const MeshView& mesh, const Camera& camera, const Lighting
         const std::size_t idx = static_cast<std::size_t>(y) * w_ + x;
         if (depth >= depth_[idx]) continue;
         depth_[idx] = depth;
-
-        Vec3f n{0.0f, 0.0f, 0.0f}, albedo = mesh.uniform_color;
-        for (int k = 0; k < 3; ++k) {
-          n[k] = w0 * normals[f[0]][k] + w1 * normals[f[1]][k] + w2 * normals[f[2]][k];
-          if (mesh.colors) {
-            albedo[k] = w0 * mesh.colors[f[0] * 3 + k] + w1 * mesh.colors[f[1] * 3 + k] + w2 * mesh.colors[f[2] * 3 + k];
-          }
-        }
-        n = normalized(n);
-        if (dot(n, fwd) > 0.0f) n = {-n[0], -n[1], -n[2]};  // two-sided: inner surfaces (mouth) face the camera
-        Vec3f out = {albedo[0] * lighting.ambient[0], albedo[1] * lighting.ambient[1], albedo[2] * lighting.ambient[2]};
-        for (std::size_t l = 0; l < light_dirs.size(); ++l) {
-          const float diffuse = std::max(0.0f, dot(n, light_dirs[l]));
-          const float spec = diffuse > 0.0f ? lighting.specular * std::pow(std::max(0.0f, dot(n, halfway[l])), lighting.shininess) : 0.0f;
-          for (int k = 0; k < 3; ++k) out[k] += lighting.lights[l].color[k] * (albedo[k] * diffuse + spec);
-        }
-        float* dst = color_.data() + idx * 3;
-        dst[0] = out[0];
-        dst[1] = out[1];
-        dst[2] = out[2];
+        face_[idx] = static_cast<std::int32_t>(fi);
+        weights_[idx * 2] = w0;
+        weights_[idx * 2 + 1] = w1;
       }
+    }
+  }
+
+  // x^shininess; by repeated squaring for a whole exponent (the usual case), pow otherwise.
+  const float e = lighting.shininess;
+  const bool whole = e >= 0.0f && e <= 256.0f && e == std::floor(e);
+  const auto sheen = [whole, e, ie = static_cast<unsigned>(e)](float x) {
+    if (!whole) return std::pow(x, e);
+    float result = 1.0f;
+    for (unsigned k = ie; k; k >>= 1, x *= x) {
+      if (k & 1) result *= x;
+    }
+    return result;
+  };
+
+  // Pass 2, shading: smooth normals and albedo interpolated, Lambert + Blinn-Phong per light.
+  for (int y = by0; y <= by1; ++y) {
+    for (int x = bx0; x <= bx1; ++x) {
+      const std::size_t idx = static_cast<std::size_t>(y) * w_ + x;
+      if (face_[idx] < 0) continue;
+      const auto& f = faces[static_cast<std::size_t>(face_[idx])];
+      const float w0 = weights_[idx * 2], w1 = weights_[idx * 2 + 1], w2 = 1.0f - w0 - w1;
+      Vec3f n{0.0f, 0.0f, 0.0f}, albedo = mesh.uniform_color;
+      for (int k = 0; k < 3; ++k) {
+        n[k] = w0 * normals[f[0]][k] + w1 * normals[f[1]][k] + w2 * normals[f[2]][k];
+        if (mesh.colors) {
+          albedo[k] = w0 * mesh.colors[f[0] * 3 + k] + w1 * mesh.colors[f[1] * 3 + k] + w2 * mesh.colors[f[2] * 3 + k];
+        }
+      }
+      n = normalized(n);
+      if (dot(n, fwd) > 0.0f) n = {-n[0], -n[1], -n[2]};  // two-sided: inner surfaces (mouth) face the camera
+      Vec3f out = {albedo[0] * lighting.ambient[0], albedo[1] * lighting.ambient[1], albedo[2] * lighting.ambient[2]};
+      for (std::size_t l = 0; l < light_dirs.size(); ++l) {
+        const float diffuse = std::max(0.0f, dot(n, light_dirs[l]));
+        const float h = dot(n, halfway[l]);
+        const float spec = diffuse > 0.0f && h > 0.0f ? lighting.specular * sheen(h) : 0.0f;
+        for (int k = 0; k < 3; ++k) out[k] += lighting.lights[l].color[k] * (albedo[k] * diffuse + spec);
+      }
+      float* dst = color_.data() + idx * 3;
+      dst[0] = out[0];
+      dst[1] = out[1];
+      dst[2] = out[2];
     }
   }
 }
 
 RgbImage Rasterizer::resolve() const {
   RgbImage img(width_, height_);
+  resolve_into(img, 0, 0);
+  return img;
+}
+
+void Rasterizer::resolve_into(RgbImage& image, int ox, int oy) const {
+  const SrgbEncoder& encode = srgb_encoder();
   const float norm = 1.0f / static_cast<float>(ss_ * ss_);
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
+  const int x_begin = std::max(0, -ox), x_end = std::min(width_, image.width - ox);
+  const int y_begin = std::max(0, -oy), y_end = std::min(height_, image.height - oy);
+  for (int y = y_begin; y < y_end; ++y) {
+    for (int x = x_begin; x < x_end; ++x) {
       float acc[3] = {0.0f, 0.0f, 0.0f};
       for (int sy = 0; sy < ss_; ++sy) {
+        const float* c = color_.data() + ((static_cast<std::size_t>(y) * ss_ + sy) * w_ + static_cast<std::size_t>(x) * ss_) * 3;
         for (int sx = 0; sx < ss_; ++sx) {
-          const float* c = color_.data() + ((static_cast<std::size_t>(y) * ss_ + sy) * w_ + x * ss_ + sx) * 3;
-          for (int k = 0; k < 3; ++k) acc[k] += c[k];
+          for (int k = 0; k < 3; ++k) acc[k] += c[sx * 3 + k];
         }
       }
-      std::uint8_t* dst = img.at(x, y);
-      for (int k = 0; k < 3; ++k) dst[k] = static_cast<std::uint8_t>(std::lround(255.0f * srgb(acc[k] * norm)));
+      std::uint8_t* dst = image.at(ox + x, oy + y);
+      for (int k = 0; k < 3; ++k) dst[k] = encode(acc[k] * norm);
     }
   }
-  return img;
 }
 
 }  // namespace t2s

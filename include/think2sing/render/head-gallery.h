@@ -7,6 +7,7 @@
 
 #include "think2sing/head/head-model.h"
 #include "think2sing/render/png-writer.h"
+#include "think2sing/render/rasterizer.h"
 
 namespace t2s {
 
@@ -21,6 +22,14 @@ struct GalleryPose {
 std::vector<GalleryPose> gallery_poses(const HeadModel& head);
 
 enum class GalleryView { kFront, kThreeQuarter, kProfile };
+
+// The camera of a view: frames the built-in head's 0.33 m from the neck base to the top of the
+// skull (the preview video uses the front view).
+Camera gallery_camera(GalleryView view);
+
+// The studio backdrop behind every still and video frame: a vertical gradient, linear RGB.
+inline constexpr Vec3f kBackdropTop{0.30f, 0.32f, 0.36f};
+inline constexpr Vec3f kBackdropBottom{0.07f, 0.075f, 0.085f};
 
 // Renders one still, `size` x `size` pixels. `colors` is per-vertex albedo [V * 3] or empty.
 RgbImage render_head(const HeadModel& head, const std::vector<float>& colors, const GalleryPose& pose, GalleryView view,

@@ -1,11 +1,13 @@
 #pragma once
 // A small CPU rasterizer for previews: z-buffered triangles with smooth (per-pixel interpolated
 // normal) Lambert shading under a studio key/fill/rim light plus ambient, perspective or
-// orthographic camera, supersampled for anti-aliasing.
+// orthographic camera, supersampled for anti-aliasing. Shading is deferred: a visibility pass
+// finds each sample's nearest face, then only visible samples are lit.
 //
 // Not thread-safe per object; separate Rasterizers may run on separate threads.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "think2sing/render/png-writer.h"
@@ -44,6 +46,9 @@ struct MeshView {
   const std::vector<std::array<int, 3>>* faces = nullptr;
   const float* colors = nullptr;
   Vec3f uniform_color{0.8f, 0.65f, 0.55f};
+  // Skip faces seen from behind: for a closed mesh whose faces are counter-clockwise seen from
+  // outside (both head models) they are always hidden, and culling halves the visibility pass.
+  bool cull_back_faces = false;
 };
 
 class Rasterizer {
@@ -56,12 +61,16 @@ class Rasterizer {
   void draw(const MeshView& mesh, const Camera& camera, const Lighting& lighting);
   // Box-filtered, sRGB-encoded 8-bit image.
   RgbImage resolve() const;
+  // The same into the rectangle of `image` whose top-left corner is (x, y) (clipped).
+  void resolve_into(RgbImage& image, int x, int y) const;
 
  private:
   int width_, height_, ss_;
   int w_, h_;                      // sample grid
   std::vector<float> color_;       // [h_ * w_ * 3], linear
   std::vector<float> depth_;       // [h_ * w_], camera distance
+  std::vector<std::int32_t> face_;  // [h_ * w_], the face drawn by the current draw(), -1 = none
+  std::vector<float> weights_;     // [h_ * w_ * 2], its barycentric weights w0, w1
 };
 
 }  // namespace t2s
