@@ -1,6 +1,7 @@
 #include "options.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <thread>
 
 namespace t2s::cli {
@@ -75,6 +76,18 @@ CLI::Option* add_steps_option(CLI::App* app, int* value) {
   return app->add_option("--steps", *value, "DDIM sampling steps")->check(CLI::Range(1, 1000));
 }
 
+CLI::Option* add_device_option(CLI::App* app, std::string* value) {
+  return app
+      ->add_option("--device", *value, "Compute device: auto (CUDA when this build has it and a GPU is present), cpu, cuda, cuda:N")
+      ->envname("THINK2SING_DEVICE")
+      ->check([](const std::string& v) {
+        if (v == "auto" || v == "cpu" || v == "cuda") return std::string();
+        if (v.rfind("cuda:", 0) == 0 && v.size() > 5 && v.find_first_not_of("0123456789", 5) == std::string::npos)
+          return std::string();
+        return std::string("expected auto, cpu, cuda or cuda:N");
+      });
+}
+
 void add_llm_options(CLI::App* app, LlmOptions* o) {
   app->add_option("--llm-url", o->url, "OpenAI-compatible endpoint base URL (e.g. http://127.0.0.1:8080/v1); empty = offline reasoner")
       ->envname("THINK2SING_LLM_URL");
@@ -82,6 +95,19 @@ void add_llm_options(CLI::App* app, LlmOptions* o) {
   app->add_flag("--offline", o->offline, "Use the offline reasoner even when an LLM is configured");
   app->add_option("--llm-timeout", o->timeout_s, "Overall deadline for the LLM, seconds")->check(CLI::Range(1.0, 3600.0));
   app->add_option("--rounds", o->rounds, "Maximum Sing-CoT validation/feedback rounds")->check(CLI::Range(1, 10));
+}
+
+std::optional<LlmConfig> llm_config(const LlmOptions& o) {
+  if (o.url.empty() || o.offline) return std::nullopt;
+  LlmConfig config;
+  config.url = o.url;
+  config.model = o.model;
+  // The key comes from the environment only, never a flag (it would land in shell history).
+  if (const char* key = std::getenv("THINK2SING_LLM_API_KEY")) config.api_key = key;
+  config.deadline_s = o.timeout_s;
+  config.request_timeout_s = o.timeout_s;
+  config.cache = default_llm_cache_path();
+  return config;
 }
 
 }  // namespace t2s::cli

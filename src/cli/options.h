@@ -4,7 +4,10 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
+
+#include "think2sing/reasoning/llm-client.h"
 
 namespace t2s::cli {
 
@@ -31,6 +34,8 @@ CLI::Option* add_fps_option(CLI::App* app, double* value);
 CLI::Option* add_subtitles_option(CLI::App* app, std::string* value);
 CLI::Option* add_guidance_option(CLI::App* app, double* value);
 CLI::Option* add_steps_option(CLI::App* app, int* value);
+// --device auto|cpu|cuda|cuda:N (libtorch compute device; auto = CUDA when available).
+CLI::Option* add_device_option(CLI::App* app, std::string* value);
 
 // The LLM backend of Sing-CoT (OpenAI-compatible /v1/chat/completions) or the offline reasoner.
 struct LlmOptions {
@@ -41,5 +46,8 @@ struct LlmOptions {
   int rounds = 3;
 };
 void add_llm_options(CLI::App* app, LlmOptions* options);
+// The LLM client configuration for the options (key from THINK2SING_LLM_API_KEY, the shared SQLite
+// cache); empty when no URL is set or --offline is given.
+std::optional<LlmConfig> llm_config(const LlmOptions& options);
 
 }  // namespace t2s::cli

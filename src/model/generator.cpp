@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "compute-device.h"
 #include "think2sing-net.h"
 #include "think2sing/core/error.h"
 #include "think2sing/model/checkpoint-file.h"
@@ -21,6 +22,8 @@ struct Generator::Impl {
   int window = 120;
   int step = 0;
   std::int64_t parameters = 0;
+  nlohmann::json header;  // the checkpoint's, for save_release
+  torch::Device device{torch::kCPU};
 };
 
 Generator::Generator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -34,9 +37,10 @@ int Generator::window() const { return impl_->window; }
 std::int64_t Generator::parameters() const { return impl_->parameters; }
 int Generator::trained_steps() const { return impl_->step; }
 
-Generator Generator::load(const std::filesystem::path& path) {
+Generator Generator::load(const std::filesystem::path& path, const std::string& device) {
   CheckpointFile f = read_checkpoint_file(path);
   auto impl = std::make_unique<Impl>();
+  impl->device = model::resolve_device(device);
   try {
     const auto& h = f.header;
     if (h.value("kind", "") != "think2sing-generator") throw InputError(path.string(), "not a generator checkpoint");
@@ -46,45 +50,80 @@ Generator Generator::load(const std::filesystem::path& path) {
     impl->expression_names = h.at("expression_names").get<std::vector<std::string>>();
     impl->window = h.at("train").at("window").get<int>();
     impl->step = h.at("step").get<int>();
+    impl->header = h;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), std::string("checkpoint header: ") + e.what());
   }
   if (static_cast<int>(impl->stats.motion_mean.size()) != impl->config.num_expressions + 3)
     throw InputError(path.string(), "checkpoint header: normalisation stats do not match the config");
-  impl->net = model::GeneratorNet(impl->config, impl->tokenizer.num_ids());
   try {
     torch::serialize::InputArchive root, m;
     std::istringstream in(f.archive);
-    root.load_from(in);
+    root.load_from(in, torch::Device(torch::kCPU));
+    const ModelConfig& c = impl->config;
+    auto plugged = model::read_plugged_encoders(root, c.audio_encoder_dim, c.text_encoder_dim, c.text_max_tokens, path.string());
+    impl->net = model::GeneratorNet(c, impl->tokenizer.num_ids(), plugged);
     root.read("model", m);
     impl->net->load(m);
   } catch (const c10::Error& e) {
     throw InputError(path.string(), std::string("checkpoint weights do not match the model: ") + e.what_without_backtrace());
   }
+  model::move_to(impl->net, impl->device);
   impl->net->eval();
   impl->schedule = std::make_unique<model::DiffusionSchedule>(impl->config);
   impl->parameters = model::count_parameters(*impl->net);
   return Generator(std::move(impl));
 }
 
+void Generator::save_release(const std::filesystem::path& path) const {
+  CheckpointFile f;
+  f.header = impl_->header;
+  f.header.erase("adaptive_weights");
+  f.header["released"] = true;
+  torch::serialize::OutputArchive root, m;
+  impl_->net->save(m);
+  root.write("model", m);
+  model::write_plugged_encoders(root, impl_->net->plugged());
+  std::ostringstream out;
+  root.save_to(out);
+  f.archive = out.str();
+  write_checkpoint_file(path, f);
+}
+
+std::vector<int> window_starts(int frames, int window, int overlap) {
+  std::vector<int> starts;
+  if (frames <= 0) return starts;
+  const int L = std::min(window, frames);
+  const int hop = std::max(1, L - std::clamp(overlap, 0, L / 2));
+  for (int s = 0;; s = std::min(s + hop, frames - L)) {
+    starts.push_back(s);
+    if (s + L >= frames) break;
+  }
+  return starts;
+}
+
 MotionSequence Generator::generate(const FrameFeatures& features, const std::vector<MotionSubtitle>& subtitles,
-                                   const GenerateOptions& options) const {
+                                   const GenerateOptions& options, const Progress& progress) const {
   torch::NoGradGuard no_grad;
   const Impl& g = *impl_;
   const ModelConfig& c = g.config;
   const int T = static_cast<int>(features.frames());
-  const int E = c.num_expressions, M = E + 3;
+  const int E = c.num_expressions, M = E + 3, X = c.x_dim();
   MotionSequence out = MotionSequence::zeros(static_cast<std::size_t>(T), static_cast<std::size_t>(E),
                                              static_cast<float>(features.fps), c.head_model);
   out.expression_names = g.expression_names;
   if (T == 0) return out;
   const std::vector<float> audio = audio_channels(features);
   const int L = std::min(g.window, T);
-  std::vector<int> starts;
-  for (int s = 0; s < T; s += L) starts.push_back(std::min(s, T - L));
+  const std::vector<int> starts = window_starts(T, g.window, options.overlap < 0 ? g.window / 4 : options.overlap);
   auto& net = const_cast<model::GeneratorNet&>(g.net);
+  // Final (blended) x0 and motion of every frame, normalised: [T, X] and [T, M].
+  auto x_all = torch::zeros({T, X});
+  auto m_all = torch::zeros({T, M});
   for (std::size_t w = 0; w < starts.size(); ++w) {
     const int s = starts[w];
+    // frames shared with the previous window: inpainted from it here, cross-faded below
+    const int ov = w == 0 ? 0 : starts[w - 1] + L - s;
     auto a = torch::empty({1, L, kAudioChannels});
     float* ap = a.data_ptr<float>();
     for (int i = 0; i < L; ++i)
@@ -92,29 +131,40 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
         ap[i * kAudioChannels + j] = (audio[(s + i) * kAudioChannels + j] - g.stats.audio_mean[j]) / g.stats.audio_std[j];
     std::vector<std::vector<WindowSubtitle>> subs(1);
     if (c.uses_subtitles()) subs[0] = window_subtitles(subtitles, features.fps, s, L);
-    auto cond = model::make_conditions(a, subs, g.tokenizer, c);
+    auto cond = model::to_device(model::make_conditions(a, subs, g.tokenizer, c), g.device);
     auto gen = torch::make_generator<at::CPUGeneratorImpl>(options.seed * 1000003ull + w);
-    auto noise = torch::randn({1, L, c.x_dim()}, gen);
-    auto x0 = model::ddim_sample(net->denoiser, *g.schedule, cond, noise, options.steps, options.guidance);  // [1, L, X]
-    torch::Tensor motion;  // [1, L, E + 3] normalised
+    auto noise = torch::randn({1, L, X}, gen).to(g.device);  // drawn on the CPU: the same on every device
+    auto known = ov > 0 ? x_all.narrow(0, s, ov).unsqueeze(0).to(g.device) : torch::Tensor();
+    auto x0 = model::ddim_sample(net->denoiser, *g.schedule, cond, noise, options.steps, options.guidance, known);
+    torch::Tensor motion;  // [1, L, M] normalised
     if (c.uses_intensity()) {
-      auto range = torch::tensor(g.stats.range_mean).view({1, 84}) * 100.0;  // centimetres
+      auto range = torch::tensor(g.stats.range_mean).view({1, 84}).to(g.device) * 100.0;  // centimetres
       motion = net->i2m->forward(x0.narrow(2, 3, kIntensityDims).clamp(-1.0, 1.0), range);
     } else {
       motion = x0.narrow(2, 3, M);
     }
-    auto x0a = x0.accessor<float, 3>();
-    auto ma = motion.accessor<float, 3>();
-    // a window that overlaps the previous one only writes its new frames
-    const int first = w == 0 ? 0 : std::max(0, starts[w - 1] + L - s);
-    for (int i = first; i < L; ++i) {
-      const std::size_t f = static_cast<std::size_t>(s + i);
-      for (int j = 0; j < 3; ++j) out.neck_pose[f * 3 + j] = x0a[0][i][j] * g.stats.neck_std[j] + g.stats.neck_mean[j];
-      for (int j = 0; j < E; ++j)
-        out.expression[f * E + j] = ma[0][i][j] * g.stats.motion_std[j] + g.stats.motion_mean[j];
-      for (int j = 0; j < 3; ++j)
-        out.jaw_pose[f * 3 + j] = ma[0][i][E + j] * g.stats.motion_std[E + j] + g.stats.motion_mean[E + j];
+    x0 = x0.cpu();
+    motion = motion.cpu();
+    // Raised-cosine cross-fade over the shared frames: weight of this window
+    // (1 - cos(pi (i + 1) / (ov + 1))) / 2, flat at both ends so the joins add no velocity step.
+    auto ramp = torch::ones({L, 1});
+    if (ov > 0) {
+      auto u = torch::arange(1, ov + 1, torch::kFloat32).div(ov + 1).mul(M_PI);
+      ramp.narrow(0, 0, ov).copy_((1 - u.cos()).mul(0.5).unsqueeze(1));
     }
+    auto xs = x_all.narrow(0, s, L), ms = m_all.narrow(0, s, L);
+    xs.copy_(xs * (1 - ramp) + x0[0] * ramp);
+    ms.copy_(ms * (1 - ramp) + motion[0] * ramp);
+    progress(static_cast<std::size_t>(w + 1), starts.size(), "windows");
+  }
+  auto xa = x_all.accessor<float, 2>();
+  auto ma = m_all.accessor<float, 2>();
+  for (int f = 0; f < T; ++f) {
+    const std::size_t u = static_cast<std::size_t>(f);
+    for (int j = 0; j < 3; ++j) out.neck_pose[u * 3 + j] = xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j];
+    for (int j = 0; j < E; ++j) out.expression[u * E + j] = ma[f][j] * g.stats.motion_std[j] + g.stats.motion_mean[j];
+    for (int j = 0; j < 3; ++j)
+      out.jaw_pose[u * 3 + j] = ma[f][E + j] * g.stats.motion_std[E + j] + g.stats.motion_mean[E + j];
   }
   return out;
 }

@@ -51,13 +51,17 @@ ModelConfig model_preset(const std::string& preset, ModelVariant variant, int nu
 }
 
 nlohmann::json model_config_json(const ModelConfig& c) {
-  return {{"preset", c.preset}, {"variant", variant_name(c.variant)}, {"num_expressions", c.num_expressions},
+  nlohmann::json j = {{"preset", c.preset}, {"variant", variant_name(c.variant)}, {"num_expressions", c.num_expressions},
           {"head_model", c.head_model}, {"d_model", c.d_model}, {"heads", c.heads}, {"ff_mult", c.ff_mult},
           {"audio_layers", c.audio_layers}, {"init_layers", c.init_layers}, {"mapper_layers", c.mapper_layers},
           {"text_dim", c.text_dim}, {"text_layers", c.text_layers}, {"text_max_tokens", c.text_max_tokens},
           {"hash_buckets", c.hash_buckets}, {"vocab_words", c.vocab_words}, {"max_relative", c.max_relative},
           {"i2m_dim", c.i2m_dim}, {"i2m_layers", c.i2m_layers}, {"diffusion_steps", c.diffusion_steps},
           {"beta_start", c.beta_start}, {"beta_end", c.beta_end}, {"subtitle_dropout", c.subtitle_dropout}};
+  // only when plugged, so that the header of a built-in-encoder checkpoint is unchanged
+  if (c.audio_encoder_dim > 0) j["audio_encoder_dim"] = c.audio_encoder_dim;
+  if (c.text_encoder_dim > 0) j["text_encoder_dim"] = c.text_encoder_dim;
+  return j;
 }
 
 ModelConfig model_config_from_json(const nlohmann::json& j) {
@@ -85,6 +89,8 @@ ModelConfig model_config_from_json(const nlohmann::json& j) {
     c.beta_start = j.at("beta_start").get<double>();
     c.beta_end = j.at("beta_end").get<double>();
     c.subtitle_dropout = j.at("subtitle_dropout").get<double>();
+    c.audio_encoder_dim = j.value("audio_encoder_dim", 0);
+    c.text_encoder_dim = j.value("text_encoder_dim", 0);
     if (c.d_model <= 0 || c.heads <= 0 || c.d_model % c.heads != 0 || c.diffusion_steps < 1 || c.num_expressions <= 0)
       throw UserError("model config: inconsistent sizes");
     return c;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <map>
 
+#include "think2sing/core/error.h"
+
 namespace t2s::model {
 
 namespace nn = torch::nn;
@@ -35,13 +37,19 @@ torch::Tensor run_encoder(nn::TransformerEncoder& enc, const torch::Tensor& x, c
 torch::Tensor frames_pe(const torch::Tensor& table, int64_t length) {
   // beyond the table the encoding repeats (windows longer than 4096 frames are split by the caller)
   if (length <= table.size(0)) return table.narrow(0, 0, length);
-  auto idx = torch::arange(length, torch::kLong).remainder(table.size(0));
+  auto idx = torch::arange(length, torch::TensorOptions().dtype(torch::kLong).device(table.device())).remainder(table.size(0));
   return table.index_select(0, idx);
 }
 }  // namespace
 
 // ---- audio encoder ----
-AudioEncoderImpl::AudioEncoderImpl(const ModelConfig& c) {
+AudioEncoderImpl::AudioEncoderImpl(const ModelConfig& c, ScriptEncoder plugged) : script_(std::move(plugged)) {
+  if (c.audio_encoder_dim > 0) {  // pretrained TorchScript encoder (frozen) + trainable adapter
+    if (!script_ || script_.out_dim != c.audio_encoder_dim)
+      throw UserError("the model config needs a TorchScript audio encoder of width " + std::to_string(c.audio_encoder_dim));
+    adapter_ = register_module("adapter", nn::Linear(c.audio_encoder_dim, c.d_model));
+    return;
+  }
   // temporal convolutions (kernel 5, same padding) written as unfold + Linear (equivalent to Conv1d).
   // With GELU after these layers, Debian's libtorch 1.13 CPU build gave nondeterministic garbage
   // gradients (norms 1e12..inf) on their weights in our runs; SiLU does not (root cause not isolated).
@@ -60,6 +68,7 @@ torch::Tensor frame_windows(const torch::Tensor& x, int64_t k) {
 }  // namespace
 
 torch::Tensor AudioEncoderImpl::forward(const torch::Tensor& audio) {
+  if (script_) return adapter_->forward(script_.forward(audio));  // [B, L, 84] -> [B, L, C] -> [B, L, D]
   // audio: [B, L, 84] -> conv(k=5) [B, L, D] -> conv(k=5) [B, L, D] -> transformer [B, L, D]
   auto h = torch::silu(conv1_->forward(frame_windows(audio, kKernel)));
   h = torch::silu(conv2_->forward(frame_windows(h, kKernel)));
@@ -87,7 +96,13 @@ torch::Tensor MotionInitializerImpl::forward(const torch::Tensor& audio_feat, co
 }
 
 // ---- subtitle text encoder ----
-TextEncoderImpl::TextEncoderImpl(const ModelConfig& c, int num_ids) {
+TextEncoderImpl::TextEncoderImpl(const ModelConfig& c, int num_ids, ScriptEncoder plugged) : script_(std::move(plugged)) {
+  if (c.text_encoder_dim > 0) {  // pretrained TorchScript encoder (frozen) + trainable adapter
+    if (!script_ || script_.out_dim != c.text_encoder_dim)
+      throw UserError("the model config needs a TorchScript text encoder of width " + std::to_string(c.text_encoder_dim));
+    adapter_ = register_module("adapter", nn::Linear(c.text_encoder_dim, c.d_model));
+    return;
+  }
   embed_ = register_module("embed", nn::Embedding(nn::EmbeddingOptions(num_ids, c.text_dim).padding_idx(0)));
   pos_ = register_module("pos", nn::Embedding(c.text_max_tokens, c.text_dim));
   encoder_ = register_module("encoder", make_encoder(c.text_dim, std::max(1, c.text_dim / 32), 2, c.text_layers));
@@ -96,11 +111,12 @@ TextEncoderImpl::TextEncoderImpl(const ModelConfig& c, int num_ids) {
 
 torch::Tensor TextEncoderImpl::forward(const torch::Tensor& tokens) {
   // tokens: [N, K] -> token features [N, K, Dt] -> masked mean over tokens [N, Dt] -> Linear -> [N, D]
+  if (script_) return adapter_->forward(script_.forward(tokens));  // [N, K] -> [N, C] -> [N, D]
   const int64_t K = tokens.size(1);
   auto pad = tokens.eq(0);
   // a description without any word keeps its first (padding) token so that attention has a key
   pad.select(1, 0).fill_(false);
-  auto h = embed_->forward(tokens) + pos_->forward(torch::arange(K, torch::kLong)).unsqueeze(0);
+  auto h = embed_->forward(tokens) + pos_->forward(torch::arange(K, tokens.options().dtype(torch::kLong))).unsqueeze(0);
   h = run_encoder(encoder_, h, pad);
   auto keep = (~pad).to(torch::kFloat32).unsqueeze(2);  // [N, K, 1]
   auto pooled = (h * keep).sum(1) / keep.sum(1).clamp_min(1.0);
@@ -119,7 +135,7 @@ std::pair<torch::Tensor, torch::Tensor> SubtitleFeaturesImpl::forward(const torc
   // emb: [N, D], layout.index/offset: [B, L] -> f_r: [B, L, D], mask: [B, L]
   auto mask = layout.index.ge(0);
   const int64_t B = layout.index.size(0), L = layout.index.size(1), D = pe_->weight.size(1);
-  if (emb.size(0) == 0 || !mask.any().item<bool>()) return {torch::zeros({B, L, D}), mask};
+  if (emb.size(0) == 0 || !mask.any().item<bool>()) return {torch::zeros({B, L, D}, pe_->weight.options()), mask};
   auto idx = layout.index.clamp_min(0).reshape({-1});
   auto rep = emb.index_select(0, idx).reshape({B, L, D});                          // emb_{r,s} over its interval
   auto pe = pe_->forward(layout.offset.clamp(0, max_relative_ - 1));                // PE(i - tau_start): [B, L, D]
@@ -196,10 +212,10 @@ torch::Tensor Intensity2MotionImpl::forward(const torch::Tensor& intensity, cons
 }
 
 // ---- the denoiser ----
-Think2SingNetImpl::Think2SingNetImpl(const ModelConfig& c, int num_ids) : config_(c) {
-  audio_encoder = register_module("audio_encoder", AudioEncoder(c));
+Think2SingNetImpl::Think2SingNetImpl(const ModelConfig& c, int num_ids, const PluggedEncoders& plugged) : config_(c) {
+  audio_encoder = register_module("audio_encoder", AudioEncoder(c, plugged.audio));
   initializer = register_module("initializer", MotionInitializer(c));
-  text_encoder = register_module("text_encoder", TextEncoder(c, num_ids));
+  text_encoder = register_module("text_encoder", TextEncoder(c, num_ids, plugged.text));
   subtitle_features = register_module("subtitle_features", SubtitleFeatures(c));
   static constexpr const char* kNames[4] = {"mapper_eyebrows", "mapper_eyes", "mapper_mouth", "mapper_neck"};
   for (int r = 0; r < 4; ++r)
@@ -217,7 +233,7 @@ torch::Tensor Think2SingNetImpl::denoise(const torch::Tensor& audio_feat, const 
   auto z = initializer->forward(audio_feat, x_t, t);                                // shared latent [B, L, D]
   const int64_t B = z.size(0), L = z.size(1), D = z.size(2);
   torch::Tensor emb = (cond.tokens.defined() && cond.tokens.size(0) > 0) ? text_encoder->forward(cond.tokens)
-                                                                           : torch::zeros({0, D});
+                                                                           : torch::zeros({0, D}, z.options());
   std::array<torch::Tensor, 4> out;
   for (int r = 0; r < 4; ++r) {
     torch::Tensor f, mask;
@@ -226,8 +242,8 @@ torch::Tensor Think2SingNetImpl::denoise(const torch::Tensor& audio_feat, const 
       if (cond.keep.defined()) layout.index = layout.index.masked_fill(cond.keep.logical_not().unsqueeze(1), -1);
       std::tie(f, mask) = subtitle_features->forward(emb, layout);
     } else {
-      f = torch::zeros({B, L, D});
-      mask = torch::zeros({B, L}, torch::kBool);
+      f = torch::zeros({B, L, D}, z.options());
+      mask = torch::zeros({B, L}, z.options().dtype(torch::kBool));
     }
     out[r] = mappers[r]->forward(z, f, mask);
   }
@@ -236,9 +252,20 @@ torch::Tensor Think2SingNetImpl::denoise(const torch::Tensor& audio_feat, const 
   return torch::cat({out[3], out[0] + out[1] + out[2]}, -1);  // [neck 3, expression E + jaw 3]
 }
 
-GeneratorNetImpl::GeneratorNetImpl(const ModelConfig& c, int num_ids) {
-  denoiser = register_module("denoiser", Think2SingNet(c, num_ids));
+GeneratorNetImpl::GeneratorNetImpl(const ModelConfig& c, int num_ids, const PluggedEncoders& plugged) {
+  denoiser = register_module("denoiser", Think2SingNet(c, num_ids, plugged));
   if (c.uses_intensity()) i2m = register_module("intensity2motion", Intensity2Motion(c));
+}
+
+PluggedEncoders GeneratorNetImpl::plugged() const {
+  return {denoiser->audio_encoder->plugged(), denoiser->text_encoder->plugged()};
+}
+
+void move_to(GeneratorNet& net, const torch::Device& device) {
+  if (device.is_cpu() && net->parameters().front().device().is_cpu()) return;
+  net->to(device);
+  net->denoiser->audio_encoder->plugged().to(device);
+  net->denoiser->text_encoder->plugged().to(device);
 }
 
 // ---- diffusion ----
@@ -251,7 +278,7 @@ DiffusionSchedule::DiffusionSchedule(const ModelConfig& c) {
 
 torch::Tensor DiffusionSchedule::q_sample(const torch::Tensor& x0, const torch::Tensor& t, const torch::Tensor& noise) const {
   // x0, noise: [B, L, X], t: [B] -> x_t: [B, L, X]
-  auto abar = alphas_cumprod.index_select(0, t).to(torch::kFloat32).view({-1, 1, 1});
+  auto abar = alphas_cumprod.index_select(0, t.cpu()).to(x0.device(), torch::kFloat32).view({-1, 1, 1});
   return abar.sqrt() * x0 + (1.0 - abar).sqrt() * noise;
 }
 
@@ -264,31 +291,59 @@ std::vector<int64_t> ddim_timesteps(int diffusion_steps, int steps) {
 }
 
 torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
-                          const torch::Tensor& noise, int steps, double guidance) {
-  // noise: [B, L, X] -> x0: [B, L, X]
+                          const torch::Tensor& noise, int steps, double guidance, const torch::Tensor& known) {
+  // noise: [B, L, X], known: [B, K, X] or undefined -> x0: [B, L, X]
   torch::NoGradGuard no_grad;
   const int64_t B = noise.size(0);
-  auto audio_feat = net->audio_encoder->forward(cond.audio);
-  Conditions uncond = cond;
-  uncond.keep = torch::zeros({B}, torch::kBool);
   const bool cfg = guidance != 1.0 && net->config().uses_subtitles();
+  auto audio_feat = net->audio_encoder->forward(cond.audio);  // [B, L, D]
+  Conditions both = cond;
+  if (cfg) {  // rows 0..B-1 conditional, B..2B-1 with the subtitles dropped
+    audio_feat = torch::cat({audio_feat, audio_feat}, 0);
+    both.audio = torch::cat({cond.audio, cond.audio}, 0);
+    for (auto& l : both.layout) l = {torch::cat({l.index, l.index}, 0), torch::cat({l.offset, l.offset}, 0)};
+    auto keep = cond.keep.defined() ? cond.keep : torch::ones({B}, noise.options().dtype(torch::kBool));
+    both.keep = torch::cat({keep, torch::zeros({B}, keep.options())}, 0);
+  }
+  const int64_t K = known.defined() ? known.size(1) : 0;
+  auto noise_k = K > 0 ? noise.narrow(1, 0, K) : torch::Tensor();
+  auto inpaint = [&](torch::Tensor x, int64_t t) {
+    if (K == 0) return x;
+    const double abar = schedule.alphas_cumprod[t].item<double>();
+    x = x.clone();
+    x.narrow(1, 0, K).copy_(std::sqrt(abar) * known + std::sqrt(1.0 - abar) * noise_k);
+    return x;
+  };
   const auto ts = ddim_timesteps(schedule.steps(), steps);
-  auto x = noise;
+  auto x = inpaint(noise, ts.front());
   torch::Tensor x0;
   for (std::size_t i = 0; i < ts.size(); ++i) {
-    auto t = torch::full({B}, ts[i], torch::kLong);
-    x0 = net->denoise(audio_feat, x, t, cond);
     if (cfg) {
-      auto x0_u = net->denoise(audio_feat, x, t, uncond);
-      x0 = x0_u + guidance * (x0 - x0_u);
+      auto t = torch::full({2 * B}, ts[i], noise.options().dtype(torch::kLong));
+      auto out = net->denoise(audio_feat, torch::cat({x, x}, 0), t, both);  // [2B, L, X]
+      auto x0_c = out.narrow(0, 0, B), x0_u = out.narrow(0, B, B);
+      x0 = x0_u + guidance * (x0_c - x0_u);
+    } else {
+      x0 = net->denoise(audio_feat, x, torch::full({B}, ts[i], noise.options().dtype(torch::kLong)), cond);
     }
     if (i + 1 == ts.size()) break;
     const double abar = schedule.alphas_cumprod[ts[i]].item<double>();
     const double abar_prev = schedule.alphas_cumprod[ts[i + 1]].item<double>();
     auto eps = (x - std::sqrt(abar) * x0) / std::sqrt(1.0 - abar);
-    x = std::sqrt(abar_prev) * x0 + std::sqrt(1.0 - abar_prev) * eps;
+    x = inpaint(std::sqrt(abar_prev) * x0 + std::sqrt(1.0 - abar_prev) * eps, ts[i + 1]);
   }
   return x0;
+}
+
+Conditions to_device(const Conditions& cond, const torch::Device& device) {
+  if (device.is_cpu()) return cond;
+  auto move = [&](const torch::Tensor& t) { return t.defined() ? t.to(device) : t; };
+  Conditions out;
+  out.audio = move(cond.audio);
+  out.tokens = move(cond.tokens);
+  out.keep = move(cond.keep);
+  for (int r = 0; r < 4; ++r) out.layout[r] = {move(cond.layout[r].index), move(cond.layout[r].offset)};
+  return out;
 }
 
 Conditions make_conditions(torch::Tensor audio, const std::vector<std::vector<WindowSubtitle>>& windows,

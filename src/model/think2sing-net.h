@@ -11,6 +11,7 @@
 #include "think2sing/model/model-config.h"
 #include "think2sing/model/model-inputs.h"
 #include "think2sing/model/subtitle-tokenizer.h"
+#include "script-encoder.h"
 
 namespace t2s::model {
 
@@ -20,17 +21,21 @@ torch::nn::TransformerEncoder make_encoder(int d_model, int heads, int ff_mult, 
 // Fixed sinusoidal table [length, dim] (frames / diffusion steps).
 torch::Tensor sinusoidal_table(int64_t length, int64_t dim);
 
-// Audio encoder: frame features -> convolution + transformer at the motion frame rate.
+// Audio encoder: frame features -> convolution + transformer at the motion frame rate; or, when
+// `plugged` (config.audio_encoder_dim > 0), the frozen TorchScript module + a Linear(C -> D) adapter.
 class AudioEncoderImpl : public torch::nn::Module {
  public:
-  explicit AudioEncoderImpl(const ModelConfig& c);
+  explicit AudioEncoderImpl(const ModelConfig& c, ScriptEncoder plugged = {});
   // audio: [B, L, 84] -> [B, L, D]
   torch::Tensor forward(const torch::Tensor& audio);
+  const ScriptEncoder& plugged() const { return script_; }
 
  private:
   static constexpr int64_t kKernel = 5;
   torch::nn::Linear conv1_{nullptr}, conv2_{nullptr};
   torch::nn::TransformerEncoder encoder_{nullptr};
+  ScriptEncoder script_;
+  torch::nn::Linear adapter_{nullptr};
 };
 TORCH_MODULE(AudioEncoder);
 
@@ -51,17 +56,21 @@ class MotionInitializerImpl : public torch::nn::Module {
 };
 TORCH_MODULE(MotionInitializer);
 
-// Subtitle text encoder (CLIP in the paper): token ids -> small transformer -> Linear to D.
+// Subtitle text encoder (CLIP in the paper): token ids -> small transformer -> Linear to D; or, when
+// `plugged` (config.text_encoder_dim > 0), the frozen TorchScript module + a Linear(C -> D) adapter.
 class TextEncoderImpl : public torch::nn::Module {
  public:
-  TextEncoderImpl(const ModelConfig& c, int num_ids);
+  TextEncoderImpl(const ModelConfig& c, int num_ids, ScriptEncoder plugged = {});
   // tokens: [N, K] int64 (0 = pad) -> emb: [N, D]
   torch::Tensor forward(const torch::Tensor& tokens);
+  const ScriptEncoder& plugged() const { return script_; }
 
  private:
   torch::nn::Embedding embed_{nullptr}, pos_{nullptr};
   torch::nn::TransformerEncoder encoder_{nullptr};
   torch::nn::Linear project_{nullptr};
+  ScriptEncoder script_;
+  torch::nn::Linear adapter_{nullptr};
 };
 TORCH_MODULE(TextEncoder);
 
@@ -140,6 +149,9 @@ struct Conditions {
   torch::Tensor keep;                   // [B] bool: false = subtitles dropped (classifier-free guidance)
 };
 
+// The same conditions on `device` (make_conditions builds them on the CPU).
+Conditions to_device(const Conditions& cond, const torch::Device& device);
+
 // Builds the conditions of a batch: audio [B, L, 84] (normalised), the subtitles of each window
 // (variant lyrics-sub: the lyric lines, given here as subtitles), unique descriptions tokenised once
 // (the text encoder runs once per unique description of the batch). keep = all true.
@@ -149,7 +161,7 @@ Conditions make_conditions(torch::Tensor audio, const std::vector<std::vector<Wi
 // The denoiser: predicts x0 from x_t. Regions follow subtitles/motion-subtitle.h Region order.
 class Think2SingNetImpl : public torch::nn::Module {
  public:
-  Think2SingNetImpl(const ModelConfig& c, int num_ids);
+  Think2SingNetImpl(const ModelConfig& c, int num_ids, const PluggedEncoders& plugged = {});
   // x_t: [B, L, X], t: [B] -> x0_hat: [B, L, X] (X = config.x_dim(): [neck 3, brows 10, eyes 12, mouth 20])
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t, const Conditions& cond);
   // The same with the audio encoder output precomputed (sampling reuses it): audio_feat [B, L, D].
@@ -171,11 +183,16 @@ TORCH_MODULE(Think2SingNet);
 // The full generator: denoiser + Intensity2Motion (none for direct-flame).
 class GeneratorNetImpl : public torch::nn::Module {
  public:
-  GeneratorNetImpl(const ModelConfig& c, int num_ids);
+  GeneratorNetImpl(const ModelConfig& c, int num_ids, const PluggedEncoders& plugged = {});
   Think2SingNet denoiser{nullptr};
   Intensity2Motion i2m{nullptr};
+  // The plugged TorchScript encoders (written into checkpoints beside the weights).
+  PluggedEncoders plugged() const;
 };
 TORCH_MODULE(GeneratorNet);
+
+// Moves the network and its plugged encoders to `device` (a no-op call is skipped on the CPU).
+void move_to(GeneratorNet& net, const torch::Device& device);
 
 // Linear beta schedule of the forward process q(x_t | x_{t-1}) = N(sqrt(1 - beta_t) x_{t-1}, beta_t I),
 // beta_t = beta_start + (beta_end - beta_start) t / (T - 1) for t = 0..T-1 (DDPM's 1e-4 .. 0.02).
@@ -192,9 +209,14 @@ struct DiffusionSchedule {
 std::vector<int64_t> ddim_timesteps(int diffusion_steps, int steps);
 
 // Deterministic DDIM (eta = 0) from x_T = noise [B, L, X], with classifier-free guidance
-// x0 = x0_uncond + w (x0_cond - x0_uncond) when guidance != 1 (w = guidance). Returns x0 [B, L, X].
+// x0 = x0_uncond + w (x0_cond - x0_uncond) when guidance != 1 (w = guidance; the conditional and
+// unconditional passes run as one batch of 2B). Returns the last x0 prediction [B, L, X].
+// Inpainting (long songs): `known` [B, K, X] (K <= L) fixes the first K frames — before every
+// denoising step they are replaced by q(x_t | known) with the same noise (the replacement method of
+// MDM's in-betweening), so the rest of the window is generated as a continuation of them.
 torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
-                          const torch::Tensor& noise, int steps, double guidance);
+                          const torch::Tensor& noise, int steps, double guidance,
+                          const torch::Tensor& known = {});
 
 // Total number of parameters.
 int64_t count_parameters(const torch::nn::Module& m);

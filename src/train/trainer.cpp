@@ -1,13 +1,16 @@
 #include "think2sing/train/trainer.h"
 
 #include <torch/torch.h>
+#include <zlib.h>
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "../model/compute-device.h"
 #include "../model/think2sing-net.h"
+#include "process-group.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
@@ -35,6 +38,10 @@ struct Batch {
   torch::Tensor range;      // [B, 84] window min/max of dL in centimetres
   torch::Tensor motion;     // [B, L, E + 3] normalised expression + jaw
   std::vector<std::vector<WindowSubtitle>> subtitles;
+  void to(const torch::Device& device) {
+    if (device.is_cpu()) return;
+    for (torch::Tensor* t : {&audio, &x0, &intensity, &range, &motion}) *t = t->to(device);
+  }
 };
 
 Batch make_batch(const std::vector<TrainingClip>& clips, const std::vector<WindowRef>& refs, int L, const NormStats& st,
@@ -89,12 +96,19 @@ std::array<torch::Tensor, 3> motion_terms(const torch::Tensor& pred, const torch
 // lambda_k <- 0.9 lambda_k + 0.1 clamp(g_recon / g_k, 0.1, 1) for velocity and acceleration: a term
 // whose gradient on W is larger than the reconstruction's is scaled down to match it, never up
 // (scaling up made the smoothness terms dominate and slowed the x0 fit).
-void update_weights(const std::array<torch::Tensor, 3>& terms, const torch::Tensor& shared, double* lambda) {
+// Distributed (`pg`): the norms are those of the gradients averaged over the workers.
+void update_weights(const std::array<torch::Tensor, 3>& terms, const torch::Tensor& shared, double* lambda,
+                    train::ProcessGroup* pg) {
   double g[3];
-  for (int k = 0; k < 3; ++k) {
-    auto grad = torch::autograd::grad({terms[k]}, {shared}, {}, /*retain_graph=*/true, false, /*allow_unused=*/true)[0];
-    g[k] = grad.defined() ? grad.norm().item<double>() : 0.0;
+  std::array<torch::Tensor, 3> grads;
+  for (int k = 0; k < 3; ++k)
+    grads[k] = torch::autograd::grad({terms[k]}, {shared}, {}, /*retain_graph=*/true, false, /*allow_unused=*/true)[0];
+  if (pg) {
+    for (auto& grad : grads)
+      if (!grad.defined()) grad = torch::zeros_like(shared);
+    pg->allreduce_mean({grads.begin(), grads.end()});
   }
+  for (int k = 0; k < 3; ++k) g[k] = grads[k].defined() ? grads[k].norm().item<double>() : 0.0;
   lambda[0] = 1.0;
   for (int k = 1; k < 3; ++k) {
     const double target = g[k] > 1e-12 && g[0] > 1e-12 ? std::clamp(g[0] / g[k], 0.1, 1.0) : 1.0;
@@ -109,6 +123,7 @@ std::string archive_bytes(model::GeneratorNet& net, torch::optim::Adam& opt) {
   root.write("model", m);
   root.write("optimizer", o);
   root.write("rng", at::detail::getDefaultCPUGenerator().get_state());
+  model::write_plugged_encoders(root, net->plugged());
   std::ostringstream out;
   root.save_to(out);
   return out.str();
@@ -145,23 +160,92 @@ void write_metrics(const fs::path& dir, const std::vector<nlohmann::json>& metri
   write_file_atomic(dir / "loss.svg", svg_line_chart("Think2Sing training", {train, held}, "step", "loss"));
 }
 
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Identifies a plugged encoder file in the train header ("crc32:XXXXXXXX/BYTES").
+std::string script_id(const std::string& bytes) {
+  const uLong crc = crc32_z(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size());
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "crc32:%08lx/%zu", static_cast<unsigned long>(crc), bytes.size());
+  return buf;
+}
+
+// The checkpoint to resume from: rank 0 reads it and every rank gets the same bytes, or the same
+// error (so that all workers fail alike, with one exit status).
+CheckpointFile read_resume_checkpoint(const fs::path& ckpt, const fs::path& dir, train::ProcessGroup* pg) {
+  auto read = [&] {
+    if (!fs::exists(ckpt)) throw UserError("--resume: no checkpoint in '" + dir.string() + "'");
+    return read_checkpoint_file(ckpt);
+  };
+  if (!pg) return read();
+  std::string payload;
+  std::exception_ptr failure;
+  if (pg->rank() == 0) {
+    try {
+      CheckpointFile f = read();
+      const std::string h = f.header.dump();
+      payload = "ok" + std::to_string(h.size()) + "\n" + h + f.archive;
+    } catch (const UserError& e) {
+      failure = std::current_exception();
+      payload = std::string("eU") + e.what();
+    } catch (const std::exception& e) {
+      failure = std::current_exception();
+      payload = std::string("eI") + e.what();
+    }
+  }
+  pg->broadcast_bytes(payload);
+  if (failure) std::rethrow_exception(failure);
+  if (payload.rfind("eU", 0) == 0) throw UserError(payload.substr(2));
+  if (payload.rfind("eI", 0) == 0) throw InternalError(payload.substr(2));
+  const std::size_t nl = payload.find('\n');
+  const std::size_t n = std::stoull(payload.substr(2, nl - 2));
+  CheckpointFile f;
+  f.header = nlohmann::json::parse(payload.substr(nl + 1, n));
+  f.archive = payload.substr(nl + 1 + n);
+  return f;
+}
+
 }  // namespace
 
 TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.batch_size < 1 || opt.window < 8 || opt.steps < 1 || opt.checkpoint_every < 1 || opt.log_every < 1)
     throw UserError("train: batch size >= 1, window >= 8, steps >= 1 and positive intervals are required");
-  fs::create_directories(opt.output_dir);
+  const DistributedEnv& env = opt.distributed;
+  if (env.world_size < 1 || env.rank < 0 || env.rank >= env.world_size)
+    throw UserError("train: rank " + std::to_string(env.rank) + " of " + std::to_string(env.world_size) + " workers");
+  const int world = env.world_size;
+  const bool lead = env.rank == 0;  // writes the outputs and reports progress
+  const torch::Device device = model::resolve_device(opt.device, env.local_rank);
+  std::unique_ptr<train::ProcessGroup> pg;
+  if (env.distributed()) pg = std::make_unique<train::ProcessGroup>(env, device);
+  if (lead) fs::create_directories(opt.output_dir);
   const ModelVariant variant = parse_variant(opt.variant);
   const fs::path ckpt = checkpoint_path(opt.output_dir);
 
   nlohmann::json train_json = {{"preset", opt.preset}, {"variant", opt.variant}, {"batch_size", opt.batch_size},
                                {"lr", opt.lr}, {"window", opt.window}, {"seed", opt.seed}};
+  if (world > 1) train_json["world_size"] = world;  // absent = 1 (checkpoints of one process)
+  std::string audio_script, text_script;
+  if (!opt.audio_encoder.empty()) {
+    audio_script = read_bytes(opt.audio_encoder);
+    train_json["audio_encoder"] = script_id(audio_script);
+  }
+  if (!opt.text_encoder.empty()) {
+    text_script = read_bytes(opt.text_encoder);
+    train_json["text_encoder"] = script_id(text_script);
+  }
   std::vector<TrainingClip> train = load_training_clips(opt.data_dir, "train", variant);
   std::vector<TrainingClip> test = load_training_clips(opt.data_dir, "test", variant);
   if (train.empty()) throw UserError("dataset '" + opt.data_dir.string() + "' has no train clips");
   if (test.empty()) {
-    log_warn("dataset has no test clips: the held-out loss uses train clips");
+    if (lead) log_warn("dataset has no test clips: the held-out loss uses train clips");
     test = train;
   }
 
@@ -171,16 +255,29 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   double lambda[6] = {1, 1, 1, 1, 1, 1};
   int step0 = 0;
   CheckpointFile resumed;
+  model::PluggedEncoders plugged;
+  torch::serialize::InputArchive resumed_archive;
   if (opt.resume) {
-    if (!fs::exists(ckpt)) throw UserError("--resume: no checkpoint in '" + opt.output_dir.string() + "'");
-    resumed = read_checkpoint_file(ckpt);
+    resumed = read_resume_checkpoint(ckpt, opt.output_dir, pg.get());
     const auto& h = resumed.header;
     if (h.value("kind", "") != kCheckpointKind) throw InputError(ckpt.string(), "not a generator checkpoint");
     try {
+      const auto& ht = h.at("train");
+      // values a checkpoint may lack: world_size (1), the plugged encoders (none)
+      auto stored = [&](const std::string& k) -> nlohmann::json {
+        if (ht.contains(k)) return ht.at(k);
+        if (k == "world_size") return 1;
+        if (k == "audio_encoder" || k == "text_encoder") return "none";
+        return ht.at(k);  // throws: a required value is missing
+      };
       for (const auto& [k, v] : train_json.items())
-        if (h.at("train").at(k) != v)
-          throw UserError("--resume: the checkpoint was trained with " + k + " = " + h.at("train").at(k).dump() +
-                          ", not " + v.dump());
+        if (stored(k) != v)
+          throw UserError("--resume: the checkpoint was trained with " + k + " = " + stored(k).dump() + ", not " + v.dump());
+      if (stored("world_size") != world)
+        throw UserError("--resume: the checkpoint was trained with world_size = " + stored("world_size").dump() +
+                        ", not " + std::to_string(world));
+      for (const char* k : {"audio_encoder", "text_encoder"})  // resuming without the flag keeps the checkpoint's
+        if (ht.contains(k)) train_json[k] = ht.at(k);
       config = model_config_from_json(h.at("config"));
       stats = norm_stats_from_json(h.at("norm"));
       words = h.at("vocabulary").get<std::vector<std::string>>();
@@ -191,11 +288,27 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(ckpt.string(), std::string("checkpoint header: ") + e.what());
     }
+    try {
+      std::istringstream in(resumed.archive);
+      resumed_archive.load_from(in, device);
+    } catch (const c10::Error& e) {
+      throw InputError(ckpt.string(), std::string("checkpoint archive: ") + e.what_without_backtrace());
+    }
+    plugged = model::read_plugged_encoders(resumed_archive, config.audio_encoder_dim, config.text_encoder_dim,
+                                           config.text_max_tokens, ckpt.string());
   } else {
     config = model_preset(opt.preset, variant, static_cast<int>(train.front().num_expressions));
     config.head_model = train.front().head_model;
     stats = compute_norm_stats(train, opt.window);
     words = SubtitleTokenizer::from_vocabulary(config.hash_buckets).words();
+    if (!audio_script.empty()) {
+      plugged.audio = model::load_audio_script(std::move(audio_script), opt.audio_encoder.string());
+      config.audio_encoder_dim = static_cast<int>(plugged.audio.out_dim);
+    }
+    if (!text_script.empty()) {
+      plugged.text = model::load_text_script(std::move(text_script), opt.text_encoder.string(), config.text_max_tokens);
+      config.text_encoder_dim = static_cast<int>(plugged.text.out_dim);
+    }
   }
   if (config.num_expressions != static_cast<int>(train.front().num_expressions))
     throw UserError("the dataset's head model has " + std::to_string(train.front().num_expressions) +
@@ -204,42 +317,47 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   config.vocab_words = static_cast<int>(tokenizer.words().size());
 
   torch::manual_seed(step_seed(opt.seed, -1));
-  model::GeneratorNet net(config, tokenizer.num_ids());
+  model::GeneratorNet net(config, tokenizer.num_ids(), plugged);
+  model::move_to(net, device);
   model::DiffusionSchedule schedule(config);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(opt.lr));
   if (opt.resume) {
     try {
-      torch::serialize::InputArchive root, m, o;
-      std::istringstream in(resumed.archive);
-      root.load_from(in);
-      root.read("model", m);
-      root.read("optimizer", o);
+      torch::serialize::InputArchive m, o;
+      resumed_archive.read("model", m);
+      resumed_archive.read("optimizer", o);
       net->load(m);
       adam.load(o);
       torch::Tensor rng;
-      root.read("rng", rng);
+      resumed_archive.read("rng", rng);
       at::Generator gen = at::detail::getDefaultCPUGenerator();
-      gen.set_state(rng);
+      gen.set_state(rng.cpu());
     } catch (const c10::Error& e) {
       throw InputError(ckpt.string(), std::string("checkpoint weights do not match the model: ") + e.what_without_backtrace());
     }
+  }
+  if (pg) {  // every worker starts from rank 0's weights (Adam state: the same checkpoint bytes)
+    std::vector<torch::Tensor> state = net->parameters();
+    for (const auto& b : net->buffers()) state.push_back(b);
+    pg->broadcast(state);
   }
 
   TrainResult result;
   result.parameters = model::count_parameters(*net);
   result.first_step = step0;
-  std::vector<nlohmann::json> metrics = opt.resume ? read_metrics(opt.output_dir / "metrics.jsonl", step0)
-                                                   : std::vector<nlohmann::json>{};
+  std::vector<nlohmann::json> metrics = opt.resume && lead ? read_metrics(opt.output_dir / "metrics.jsonl", step0)
+                                                           : std::vector<nlohmann::json>{};
 
-  // Held-out x0 loss: fixed windows of the test split, fixed diffusion steps and noise, GT subtitles.
+  // Held-out x0 loss (rank 0): fixed windows of the test split, fixed diffusion steps and noise, GT subtitles.
   const auto eval_refs = evaluation_windows(test, opt.window, opt.eval_windows);
   if (eval_refs.empty()) throw UserError("no test clip has " + std::to_string(opt.window) + " frames: lower --window");
   Batch eval = make_batch(test, eval_refs, opt.window, stats, config);
-  Conditions eval_cond = model::make_conditions(eval.audio, eval.subtitles, tokenizer, config);
+  Conditions eval_cond = model::to_device(model::make_conditions(eval.audio, eval.subtitles, tokenizer, config), device);
+  eval.to(device);
   const int64_t NE = static_cast<int64_t>(eval_refs.size());
   torch::manual_seed(step_seed(opt.seed, -2));
-  auto eval_t = torch::randint(0, config.diffusion_steps, {NE}, torch::kLong);
-  auto eval_noise = torch::randn(eval.x0.sizes());
+  auto eval_t = torch::randint(0, config.diffusion_steps, {NE}, torch::kLong).to(device);
+  auto eval_noise = torch::randn(eval.x0.sizes()).to(device);
   auto heldout = [&]() {
     torch::NoGradGuard g;
     auto x0 = net->denoiser->forward(schedule.q_sample(eval.x0, eval_t, eval_noise), eval_t, eval_cond);
@@ -256,60 +374,86 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     write_checkpoint_file(ckpt, f);
     write_metrics(opt.output_dir, metrics);
   };
-  if (step0 == 0) {
+  if (step0 == 0 && lead) {
     const double h = heldout();
     result.heldout.push_back({0, h});
     metrics.push_back({{"step", 0}, {"heldout_x0", h}});
   }
   const int eval_every = opt.eval_every > 0 ? opt.eval_every : opt.checkpoint_every;
+  const int64_t B = opt.batch_size, G = B * world, row0 = B * env.rank;  // this rank's rows of the global batch
+  auto mine = [&](const torch::Tensor& t) { return world > 1 ? t.narrow(0, row0, B) : t; };
   for (int step = step0; step < opt.steps; ++step) {
     torch::manual_seed(step_seed(opt.seed, step));
-    Batch b = make_batch(train, sample_windows(train, opt.window, opt.batch_size, opt.seed, step), opt.window, stats, config);
-    const int64_t B = opt.batch_size;
+    auto refs = sample_windows(train, opt.window, static_cast<int>(G), opt.seed, step);  // the global batch
+    if (world > 1) refs = std::vector<WindowRef>(refs.begin() + row0, refs.begin() + row0 + B);
+    Batch b = make_batch(train, refs, opt.window, stats, config);
     Conditions cond = model::make_conditions(b.audio, b.subtitles, tokenizer, config);
-    cond.keep = torch::rand({B}).ge(config.subtitle_dropout);  // classifier-free guidance dropout
-    auto t = torch::randint(0, config.diffusion_steps, {B}, torch::kLong);
-    auto noise = torch::randn(b.x0.sizes());
+    // every random tensor is drawn for the global batch on the CPU (world = 1: exactly the batch)
+    cond.keep = mine(torch::rand({G}).ge(config.subtitle_dropout));  // classifier-free guidance dropout
+    auto t = mine(torch::randint(0, config.diffusion_steps, {G}, torch::kLong)).to(device);
+    auto noise = mine(torch::randn({G, b.x0.size(1), b.x0.size(2)})).to(device);
+    cond = model::to_device(cond, device);
+    b.to(device);
     auto x0_hat = net->denoiser->forward(schedule.q_sample(b.x0, t, noise), t, cond);  // [B, L, X]
     auto terms = motion_terms(x0_hat, b.x0);
     std::array<torch::Tensor, 3> i2m_terms;
     const bool adapt = step % opt.log_every == 0;
-    if (adapt) update_weights(terms, net->denoiser->initializer->output()->weight, lambda);
+    if (adapt) update_weights(terms, net->denoiser->initializer->output()->weight, lambda, pg.get());
     auto loss = lambda[0] * terms[0] + lambda[1] * terms[1] + lambda[2] * terms[2];
     if (config.uses_intensity()) {
       auto m_hat = net->i2m->forward(b.intensity, b.range);  // GT intensities -> [B, L, E + 3]
       i2m_terms = motion_terms(m_hat, b.motion);
-      if (adapt) update_weights(i2m_terms, net->i2m->named_parameters()["out.weight"], lambda + 3);
+      if (adapt) update_weights(i2m_terms, net->i2m->named_parameters()["out.weight"], lambda + 3, pg.get());
       loss = loss + lambda[3] * i2m_terms[0] + lambda[4] * i2m_terms[1] + lambda[5] * i2m_terms[2];
     }
     adam.zero_grad();
     loss.backward();
+    if (pg) pg->allreduce_gradients(net->parameters());  // before clipping: it sees the global gradient
     const double grad_norm = torch::nn::utils::clip_grad_norm_(net->parameters(), kGradClip);
     adam.step();
-    const double lv = loss.item<double>();
+    // logged values: [loss, recon, vel, acc, i2m_recon, i2m_vel, i2m_acc], averaged over the workers
+    double logged[7] = {};
+    if (pg) {
+      std::vector<torch::Tensor> v = {loss.detach(), terms[0].detach(), terms[1].detach(), terms[2].detach()};
+      if (config.uses_intensity())
+        for (const auto& x : i2m_terms) v.push_back(x.detach());
+      auto all = torch::stack(v).to(torch::kFloat32);
+      pg->allreduce_mean({all});
+      auto a = all.cpu();
+      for (int64_t k = 0; k < a.size(0); ++k) logged[k] = static_cast<double>(a[k].item<float>());
+    } else {
+      logged[0] = loss.item<double>();
+      for (int k = 0; k < 3; ++k) logged[1 + k] = terms[k].item<double>();
+      if (config.uses_intensity())
+        for (int k = 0; k < 3; ++k) logged[4 + k] = i2m_terms[k].item<double>();
+    }
+    const double lv = logged[0];
     if (!std::isfinite(lv)) throw InternalError("training diverged at step " + std::to_string(step + 1));
     result.losses.push_back(lv);
-    nlohmann::json rec = {{"step", step + 1}, {"loss", lv}, {"recon", terms[0].item<double>()},
-                          {"vel", terms[1].item<double>()}, {"acc", terms[2].item<double>()}, {"grad_norm", grad_norm}};
-    if (config.uses_intensity()) {
-      rec["i2m_recon"] = i2m_terms[0].item<double>();
-      rec["i2m_vel"] = i2m_terms[1].item<double>();
-      rec["i2m_acc"] = i2m_terms[2].item<double>();
-    }
-    if (adapt) rec["weights"] = std::vector<double>(lambda, lambda + 6);
-    metrics.push_back(std::move(rec));
     const bool last = step + 1 == opt.steps;
-    if ((step + 1) % eval_every == 0 || last) {
-      const double h = heldout();
-      result.heldout.push_back({step + 1, h});
-      metrics.push_back({{"step", step + 1}, {"heldout_x0", h}});
+    if (lead) {
+      nlohmann::json rec = {{"step", step + 1}, {"loss", lv}, {"recon", logged[1]},
+                            {"vel", logged[2]}, {"acc", logged[3]}, {"grad_norm", grad_norm}};
+      if (config.uses_intensity()) {
+        rec["i2m_recon"] = logged[4];
+        rec["i2m_vel"] = logged[5];
+        rec["i2m_acc"] = logged[6];
+      }
+      if (adapt) rec["weights"] = std::vector<double>(lambda, lambda + 6);
+      metrics.push_back(std::move(rec));
+      if ((step + 1) % eval_every == 0 || last) {
+        const double h = heldout();
+        result.heldout.push_back({step + 1, h});
+        metrics.push_back({{"step", step + 1}, {"heldout_x0", h}});
+      }
+      if ((step + 1) % opt.checkpoint_every == 0 || last) save(step + 1);
+      char msg[64];
+      std::snprintf(msg, sizeof msg, "loss %.4f", lv);
+      progress(step + 1, opt.steps, msg);
     }
-    if ((step + 1) % opt.checkpoint_every == 0 || last) save(step + 1);
-    char msg[64];
-    std::snprintf(msg, sizeof msg, "loss %.4f", lv);
-    progress(step + 1, opt.steps, msg);
   }
-  if (step0 >= opt.steps) log_warn("the checkpoint is already at step {}: nothing to train", step0);
+  if (step0 >= opt.steps && lead) log_warn("the checkpoint is already at step {}: nothing to train", step0);
+  if (pg) pg->barrier();  // a worker ends once rank 0 has written the last checkpoint
   result.last_step = std::max(step0, opt.steps);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

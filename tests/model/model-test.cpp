@@ -4,20 +4,12 @@
 #include "model/think2sing-net.h"
 #include "think2sing/model/model-config.h"
 #include "think2sing/model/subtitle-tokenizer.h"
+#include "tiny-config.h"
 
 namespace t2s::model {
 namespace {
 
-ModelConfig tiny(ModelVariant v = ModelVariant::kFull) {
-  ModelConfig c = model_preset("small", v, 12);
-  c.d_model = 32;
-  c.heads = 2;
-  c.text_dim = 32;
-  c.i2m_dim = 32;
-  c.audio_layers = c.init_layers = c.mapper_layers = c.i2m_layers = 1;
-  c.diffusion_steps = 50;
-  return c;
-}
+ModelConfig tiny(ModelVariant v = ModelVariant::kFull) { return test::tiny_config(v); }
 
 RegionLayout layout_of(int64_t B, int64_t L, int64_t begin, int64_t end, int64_t sub) {
   RegionLayout r{torch::full({B, L}, -1, torch::kLong), torch::zeros({B, L}, torch::kLong)};
@@ -124,8 +116,11 @@ TEST(Blocks, EmptySubtitlesGiveZeroAlignmentAndFiniteGradients) {
   auto x0 = net->forward(torch::randn({2, 12, c.x_dim()}), torch::tensor({3, 4}, torch::kLong), conditions(2, 12, false, c));
   EXPECT_FALSE(x0.isnan().any().item<bool>());
   x0.pow(2).mean().backward();
-  for (const auto& p : net->parameters())
-    if (p.grad().defined()) EXPECT_FALSE(p.grad().isnan().any().item<bool>());
+  for (const auto& p : net->parameters()) {
+    if (p.grad().defined()) {
+      EXPECT_FALSE(p.grad().isnan().any().item<bool>());
+    }
+  }
 }
 
 TEST(Blocks, TemporalAttentionIgnoresFramesOutsideTheSubtitle) {

@@ -1,8 +1,13 @@
 #pragma once
-// A 12-song synthetic dataset made once for the train tests (see test::shared_test_data).
+// A 12-song synthetic dataset made once for the train tests (see test::shared_test_data), and the
+// losses of a run's metrics.jsonl.
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <stdexcept>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "test-support.h"
 
@@ -15,6 +20,18 @@ inline std::filesystem::path train_dataset() {
                                                 "dataset build {root}/corpus -o {root}/data"}, &error);
   if (!error.empty()) throw std::runtime_error(error);
   return root / "data";
+}
+
+// step -> training loss of every step record of a metrics.jsonl
+inline std::map<int, double> step_losses(const std::filesystem::path& metrics) {
+  std::map<int, double> out;
+  std::ifstream in(metrics);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    if (j.contains("loss")) out[j["step"].get<int>()] = j["loss"].get<double>();
+  }
+  return out;
 }
 
 }  // namespace t2s::test

@@ -34,17 +34,6 @@ namespace fs = std::filesystem;
 const std::string kArgs = " --train-steps 200 --batch-size 4 --window 32 --checkpoint-every 20 --log-every 4 "
                           "--eval-windows 8 --seed 3";
 
-std::map<int, double> step_losses(const fs::path& metrics) {
-  std::map<int, double> out;
-  std::ifstream in(metrics);
-  std::string line;
-  while (std::getline(in, line)) {
-    auto j = nlohmann::json::parse(line);
-    if (j.contains("loss")) out[j["step"].get<int>()] = j["loss"].get<double>();
-  }
-  return out;
-}
-
 class Train : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -71,7 +60,7 @@ std::string Train::setup_error;
 TEST_F(Train, WritesACheckpointMetricsAndALossPlot) {
   EXPECT_TRUE(fs::exists(checkpoint_path(run)));
   EXPECT_TRUE(fs::exists(run / "loss.svg"));
-  auto losses = step_losses(run / "metrics.jsonl");
+  auto losses = test::step_losses(run / "metrics.jsonl");
   ASSERT_EQ(losses.size(), 200u);
   EXPECT_EQ(losses.begin()->first, 1);
   for (auto [step, loss] : losses) EXPECT_TRUE(std::isfinite(loss)) << step;
@@ -101,7 +90,7 @@ TEST_F(Train, KillNineAndResumeGiveTheUninterruptedLossSequence) {
       exited = true;
       break;
     }
-    auto losses = step_losses(dir / "metrics.jsonl");
+    auto losses = test::step_losses(dir / "metrics.jsonl");
     if (!losses.empty() && losses.rbegin()->first >= 40) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -110,12 +99,12 @@ TEST_F(Train, KillNineAndResumeGiveTheUninterruptedLossSequence) {
   ::kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status));
-  auto before = step_losses(dir / "metrics.jsonl");
+  auto before = test::step_losses(dir / "metrics.jsonl");
   ASSERT_LT(before.rbegin()->first, 200) << "killed too late";
   auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + dir.string() + kArgs + " --resume");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  auto resumed = step_losses(dir / "metrics.jsonl");
-  auto reference = step_losses(run / "metrics.jsonl");
+  auto resumed = test::step_losses(dir / "metrics.jsonl");
+  auto reference = test::step_losses(run / "metrics.jsonl");
   ASSERT_EQ(resumed.size(), reference.size());
   for (auto [step, loss] : reference) EXPECT_EQ(resumed[step], loss) << "step " << step;
 }

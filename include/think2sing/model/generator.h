@@ -3,9 +3,13 @@
 // subtitles -> DDIM sampling of x0 = [neck, intensities] -> Intensity2Motion -> motion for the head
 // model the checkpoint was trained on. Torch-free header (pimpl).
 //
-// Windowed generation: the song is cut into consecutive windows of the training window length
-// (the last one shifted back to end at the last frame, the frames it repeats taken from it); every
-// window is sampled independently with noise seeded from (seed, window index). Generated
+// Any length (paper: fixed 4 s windows): the song is cut into windows of the training length that
+// overlap by `overlap` frames (default a quarter window; the last window is shifted back to end at
+// the last frame). Window 0 is sampled from noise; every later window is conditioned on the
+// overlap of the one before by inpainting (its first frames are held to the already generated x0
+// at every DDIM step) and the two are cross-faded (raised cosine) over the overlap, so there is no seam.
+// Window w's noise is seeded from (seed, w): frames before the first window an edit touches are
+// bit-identical. Memory is O(frames) (one window of activations at a time). Generated
 // intensities are denormalised with the train split's mean window min/max (the GT range is unknown
 // at inference). Not thread-safe per object (libtorch modules); use one Generator per thread.
 #include <cstdint>
@@ -15,6 +19,7 @@
 #include <vector>
 
 #include "think2sing/audio/frame-features.h"
+#include "think2sing/core/progress.h"
 #include "think2sing/model/model-config.h"
 #include "think2sing/motion/motion-file.h"
 #include "think2sing/subtitles/motion-subtitle.h"
@@ -25,17 +30,29 @@ struct GenerateOptions {
   std::uint64_t seed = 0;
   double guidance = 1.0;  // classifier-free guidance w (1 = conditional only)
   int steps = 20;         // DDIM steps
+  int overlap = -1;       // frames shared by consecutive windows; -1 = window / 4
 };
+
+// First frames of the generation windows of a `frames`-long song (see above). Exposed for tests
+// and the seam statistic.
+std::vector<int> window_starts(int frames, int window, int overlap);
 
 class Generator {
  public:
-  // Reads a checkpoint of `think2sing train` (InputError for a wrong/corrupt file).
-  static Generator load(const std::filesystem::path& checkpoint);
+  // Reads a checkpoint of `think2sing train` (InputError for a wrong/corrupt file). `device`:
+  // "auto" (CUDA when this libtorch has it and a GPU is present, else the CPU), "cpu", "cuda[:N]"
+  // (UserError when unavailable). Plugged TorchScript encoders come from the checkpoint itself.
+  static Generator load(const std::filesystem::path& checkpoint, const std::string& device = "auto");
 
   // Motion at the features' frame rate (frames = features.frames()); the head model is the
   // checkpoint's (head_model() / expression names). Subtitles are in seconds.
+  // `progress` counts windows.
   MotionSequence generate(const FrameFeatures& features, const std::vector<MotionSubtitle>& subtitles,
-                          const GenerateOptions& options) const;
+                          const GenerateOptions& options, const Progress& progress = {}) const;
+
+  // Writes an inference-only copy (config, normalisation, vocabulary, weights; no optimizer or RNG
+  // state, about a third of the training checkpoint) that load() reads. Atomic.
+  void save_release(const std::filesystem::path& path) const;
 
   const ModelConfig& config() const;
   const std::string& head_model() const;

@@ -46,6 +46,11 @@ struct ModelConfig {
   double beta_start = 1e-4;    // linear schedule beta_t (DDPM)
   double beta_end = 0.02;
   double subtitle_dropout = 0.1;  // classifier-free guidance: drop all subtitles of a window
+  // Pretrained TorchScript encoders (train --audio-encoder / --text-encoder): the output width C of
+  // the plugged module, mapped to D by a trainable Linear; 0 = the built-in encoder. The modules'
+  // bytes are stored in the checkpoint (docs/TRAINING.md).
+  int audio_encoder_dim = 0;
+  int text_encoder_dim = 0;
 
   // Width of x0: neck 3 + 42 intensities (full, lyrics-sub, no-sub) or neck 3 + E + jaw 3 (direct-flame).
   int x_dim() const;

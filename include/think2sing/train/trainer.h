@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "think2sing/core/progress.h"
+#include "think2sing/train/distributed.h"
 
 namespace t2s {
 
@@ -33,13 +34,27 @@ struct TrainOptions {
   int eval_windows = 32;
   bool resume = false;
   std::uint64_t seed = 0;
+  // "auto" (CUDA when this libtorch has it and a GPU is present), "cpu", "cuda[:N]". Batches are
+  // built and every random tensor is drawn on the CPU, then moved: the draws do not depend on it.
+  std::string device = "auto";
+  // Pretrained TorchScript encoders replacing the built-in ones (frozen; a trainable Linear adapter
+  // maps their width C to the model's). Their bytes are stored in the checkpoint.
+  std::filesystem::path audio_encoder;  // [B, L, 84] float32 -> [B, L, C]
+  std::filesystem::path text_encoder;   // [N, K] int64 token ids -> [N, C]
+  // Data-parallel workers (train/distributed.h): batch_size is per worker, the global batch is
+  // world_size x batch_size. Step s draws the global batch's windows and random tensors from
+  // (seed, s) and every rank takes its rows, so one process is the plain trainer and N workers
+  // with batch B follow one worker with batch N x B (up to floating-point rounding). Gradients,
+  // the adaptive weights' gradient norms and the logged losses are averaged over the workers;
+  // rank 0 alone writes the outputs and reports progress.
+  DistributedEnv distributed;
 };
 
 struct TrainResult {
   std::int64_t parameters = 0;
   int first_step = 0;  // 0, or the checkpoint's step when resumed
   int last_step = 0;
-  std::vector<std::pair<int, double>> heldout;  // (step, held-out x0 MSE), step 0 = before training
+  std::vector<std::pair<int, double>> heldout;  // (step, held-out x0 MSE), step 0 = before training; rank 0 only
   std::vector<double> losses;                    // total loss of every step run in this call
   double seconds = 0.0;
 };
