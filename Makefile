@@ -7,7 +7,7 @@ BIN      := $(BUILD)/bin/think2sing
 DEMO_OUT ?= demo-out
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: setup configure build test demo clean
+.PHONY: setup configure build test demo model clean
 
 setup:
 	bash scripts/setup.sh
@@ -27,6 +27,10 @@ test: build
 # Runs the furthest stage of the pipeline that exists on the bundled song.
 demo: build
 	bash scripts/demo.sh $(BIN) $(DEMO_OUT)
+
+# Retrains the embedded default model (models/think2sing-small.*) from scratch; see docs/MODEL.md.
+model: build
+	bash scripts/make-model.sh $(BIN) $(BUILD)/model-work
 
 clean:
 	rm -rf $(BUILD)

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# `make demo`: runs the furthest stage of the pipeline that exists on the bundled song.
-# When `think2sing animate` lands this becomes: animate data/demo/daisy.flac -> OUT/.
+# `make demo`: animates the bundled song with the embedded default model: analysis, motion
+# subtitles (AGRA + offline Sing-CoT), motion.npz, head.glb, livelink.csv, preview.mp4, run.json.
 set -euo pipefail
 bin=${1:?usage: demo.sh BINARY OUTDIR}
 out=${2:?usage: demo.sh BINARY OUTDIR}
 here=$(cd "$(dirname "$0")/.." && pwd)
 song="$here/data/demo/daisy.flac"
 lyrics="$here/data/demo/daisy.txt"
-mkdir -p "$out"
-"$bin" analyze "$song" --lyrics "$lyrics" -o "$out" --frames "$out/frames.csv"
+"$bin" animate "$song" --lyrics "$lyrics" -o "$out"
 echo "demo: wrote $(ls "$out" | tr '\n' ' ')into $out/" >&2
-echo "demo: the sung lines with their acoustic descriptors:" >&2
-cat "$out/lines.srt"
+echo "demo: the motion subtitles it reasoned (edit them and rerun with --subtitles to regenerate):" >&2
+head -n 24 "$out/subtitles.srt"
+echo "demo: open $out/preview.mp4 to watch, $out/head.glb in any glTF viewer" >&2

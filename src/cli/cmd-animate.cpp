@@ -1,6 +1,11 @@
 // think2sing animate: the main job. Song in, animated head out.
+#include <memory>
+
 #include "commands.h"
 #include "options.h"
+#include "progress-bar.h"
+#include "think2sing/core/log.h"
+#include "think2sing/pipeline/animate-job.h"
 
 namespace t2s::cli {
 namespace {
@@ -14,9 +19,39 @@ struct AnimateOptions {
   std::uint64_t seed = 0;
   double guidance = 1.5;
   int steps = 20;
+  int overlap = -1;
+  std::string device = "auto";
   bool no_video = false;
   std::string output;
 };
+
+void run_animate_command(const AnimateOptions& o) {
+  AnimateRequest r;
+  r.audio = o.audio;
+  r.lyrics = o.lyrics;
+  r.subtitles = o.subtitles;
+  r.model = o.model;
+  r.index = o.index;
+  r.llm = llm_config(o.llm);
+  r.rounds = o.llm.rounds;
+  r.generate.seed = o.seed;
+  r.generate.guidance = o.guidance;
+  r.generate.steps = o.steps;
+  r.generate.overlap = o.overlap;
+  r.device = o.device;
+  r.video = !o.no_video;
+  r.output_dir = o.output;
+  std::unique_ptr<ProgressBar> bar;  // one bar per stage
+  const AnimateResult result = run_animate(r, [&](const std::string& stage) {
+    bar.reset();
+    bar = std::make_unique<ProgressBar>(stage, stage == "generate" ? "windows" : stage == "video" ? "frames" : "steps");
+    return bar->progress();
+  });
+  if (bar) bar->finish();
+  for (const auto& f : result.files) log_info("wrote {}", f.string());
+  log_info("animated {:.1f} s of audio in {:.1f} s (real-time factor {:.2f})", result.duration,
+           result.run.at("total_s").get<double>(), result.run.at("real_time_factor").get<double>());
+}
 }  // namespace
 
 void add_animate_command(CLI::App& root, CommandRegistry& registry) {
@@ -31,9 +66,13 @@ void add_animate_command(CLI::App& root, CommandRegistry& registry) {
   add_seed_option(cmd, &o->seed);
   add_guidance_option(cmd, &o->guidance);
   add_steps_option(cmd, &o->steps);
+  cmd->add_option("--overlap", o->overlap,
+                  "Frames shared by consecutive generation windows (inpainted and cross-faded); -1 = a quarter window")
+      ->check(CLI::Range(-1, 4096));
+  add_device_option(cmd, &o->device);
   cmd->add_flag("--no-video", o->no_video, "Skip preview.mp4");
   add_output_option(cmd, &o->output, "directory");
-  registry.add(cmd, [o] { not_built("animate"); });
+  registry.add(cmd, [o] { run_animate_command(*o); });
 }
 
 }  // namespace t2s::cli

@@ -1,7 +1,6 @@
 // think2sing subtitles: AGRA retrieval + Sing-CoT reasoning -> validated motion subtitles.
 #include <fmt/format.h>
 
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -11,6 +10,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/model/model-bundle.h"
 #include "think2sing/reasoning/llm-reasoner.h"
 #include "think2sing/reasoning/sing-cot.h"
 
@@ -32,9 +32,12 @@ void run_subtitles(const SubtitlesOptions& o) {
   const RetrievalMode mode = *parse_retrieval_mode(o.retrieval);
   std::unique_ptr<AgraIndex> index;
   if (mode != RetrievalMode::kNone) {
-    if (o.index.empty())
+    std::string path = o.index;
+    if (path.empty())  // the default model's training corpus
+      if (auto model = find_default_model()) path = model->index.string();
+    if (path.empty())
       throw UserError("no AGRA index: pass --index DATA/agra.sqlite (build it with `think2sing index build DATA`), or --retrieval none");
-    index = std::make_unique<AgraIndex>(o.index);
+    index = std::make_unique<AgraIndex>(path);
   }
   AnalysisOptions analysis_options;
   analysis_options.lyrics = o.lyrics;
@@ -51,15 +54,8 @@ void run_subtitles(const SubtitlesOptions& o) {
 
   std::unique_ptr<LlmClient> client;
   std::unique_ptr<SingCotBackend> backend;
-  if (!o.llm.url.empty() && !o.llm.offline) {
-    LlmConfig config;
-    config.url = o.llm.url;
-    config.model = o.llm.model;
-    if (const char* key = std::getenv("THINK2SING_LLM_API_KEY")) config.api_key = key;
-    config.deadline_s = o.llm.timeout_s;
-    config.request_timeout_s = o.llm.timeout_s;
-    config.cache = default_llm_cache_path();
-    client = std::make_unique<LlmClient>(config);
+  if (auto config = llm_config(o.llm)) {
+    client = std::make_unique<LlmClient>(*config);
     backend = make_llm_reasoner(*client);
   } else {
     backend = make_offline_reasoner();

@@ -142,9 +142,13 @@ TEST_F(SingCotCorpus, SubtitlesCommandWritesValidSubtitlesAndATrace) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("falling back to the offline reasoner"), std::string::npos) << r.output;
 
-  r = test::run_think2sing("subtitles " + common + " -o " + (out / "x.srt").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("no AGRA index"), std::string::npos) << r.output;
+  // Without --index: the embedded default model's index (models/think2sing-small.agra.sqlite).
+  r = test::run_think2sing("subtitles " + common + " -o " + (out / "x.srt").string() + " --trace " +
+                           (out / "default-index.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto default_trace = nlohmann::json::parse(test::read_file(out / "default-index.json"));
+  EXPECT_NE(default_trace.at("index").get<std::string>().find("think2sing-small.agra.sqlite"), std::string::npos)
+      << default_trace.at("index");
 }
 
 }  // namespace

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Retrains the embedded default model (models/think2sing-small.t2s + its AGRA index and
+# thresholds) from scratch: synthetic corpus -> dataset -> AGRA index -> train -> inference file.
+# Deterministic: fixed seeds and one libtorch thread, so the same code gives the same model.
+#
+#   scripts/make-model.sh BINARY [WORK_DIR]      (the Makefile's `make model`)
+#
+# Override the size with SONGS=…, STEPS=…, BATCH=… (docs/MODEL.md records what was shipped).
+set -euo pipefail
+bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
+work="${2:-model-work}"
+songs="${SONGS:-60}"
+steps="${STEPS:-2000}"
+batch="${BATCH:-32}"
+root="$(cd "$(dirname "$0")/.." && pwd)"
+models="$root/models"
+mkdir -p "$models"
+
+start=$(date +%s)
+mkdir -p "$work"
+if [ ! -f "$work/corpus/corpus.done" ]; then
+  "$bin" synth --songs "$songs" --seed 2026 -o "$work/corpus"
+  touch "$work/corpus/corpus.done"
+fi
+"$bin" dataset build "$work/corpus" -o "$work/data"
+"$bin" index build "$work/data"
+resume=()
+[ -f "$work/run/checkpoint.t2s" ] && resume=(--resume)
+"$bin" --threads 1 train "$work/data" -o "$work/run" --preset small --variant full \
+  --train-steps "$steps" --batch-size "$batch" --seed 2026 --checkpoint-every 250 --eval-windows 64 \
+  --release "$models/think2sing-small.t2s" "${resume[@]}"
+cp "$work/data/agra.sqlite" "$models/think2sing-small.agra.sqlite.tmp"
+mv "$models/think2sing-small.agra.sqlite.tmp" "$models/think2sing-small.agra.sqlite"
+cp "$work/data/thresholds.json" "$models/think2sing-small.thresholds.json.tmp"
+mv "$models/think2sing-small.thresholds.json.tmp" "$models/think2sing-small.thresholds.json"
+# the held-out curve and the adaptive weights (every --log-every steps), not every step
+grep -E '"heldout_x0"|"weights"' "$work/run/metrics.jsonl" > "$models/think2sing-small.metrics.jsonl"
+echo "make-model: done in $(( $(date +%s) - start )) s" >&2
