@@ -17,9 +17,9 @@ struct AnimateOptions {
   std::string index;
   LlmOptions llm;
   std::uint64_t seed = 0;
-  double guidance = 1.5;
-  int steps = 20;
-  int overlap = -1;
+  double guidance = GenerateOptions{}.guidance;
+  int steps = GenerateOptions{}.steps;
+  int overlap = GenerateOptions{}.overlap;
   std::string device = "auto";
   bool no_video = false;
   std::string output;

@@ -1,18 +1,45 @@
-// think2sing eval: the paper's metrics, baselines and tables.
+// think2sing eval: the paper's metrics and comparison table on a dataset split.
 #include "commands.h"
 #include "options.h"
+#include "progress-bar.h"
+#include "think2sing/core/error.h"
+#include "think2sing/core/log.h"
+#include "think2sing/pipeline/evaluation-job.h"
 
 namespace t2s::cli {
 namespace {
 struct EvalOptions {
   std::string data;
   std::string model;
+  std::vector<std::string> compare;
   std::string baselines = "none";
   std::string split = "test";
-  LlmOptions llm;
   std::string output;
   std::uint64_t seed = 0;
 };
+
+void run_eval(const EvalOptions& o) {
+  if (o.baselines != "none")
+    throw UserError("--baselines " + o.baselines +
+                    ": the regression baseline is not built yet (issue 9); compare trained variants with --compare NAME=CKPT");
+  EvaluationRequest r;
+  r.data_dir = o.data;
+  r.split = o.split;
+  r.model = o.model;
+  r.seed = o.seed;
+  r.output_dir = o.output;
+  for (const std::string& c : o.compare) {
+    const auto eq = c.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
+      throw UserError("--compare '" + c + "': expected NAME=CHECKPOINT, e.g. direct-flame=run-df/checkpoint.t2s");
+    r.extra_models.emplace_back(c.substr(0, eq), c.substr(eq + 1));
+  }
+  ProgressBar bar("eval", "clips");
+  const auto rows = run_evaluation(r, bar.progress());
+  bar.finish();
+  log_info("wrote {}/metrics.json and metrics.md ({} rows)", o.output, rows.size());
+  std::fputs(metrics_markdown(rows, "think2sing eval").c_str(), stdout);
+}
 }  // namespace
 
 void add_eval_command(CLI::App& root, CommandRegistry& registry) {
@@ -20,12 +47,12 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
   auto* cmd = root.add_subcommand("eval", "LVE, FVE, Freeze Rate, FID, SND, FDD, BA and more on a dataset split");
   cmd->add_option("data", o->data, "Dataset directory")->required()->check(CLI::ExistingDirectory);
   add_model_option(cmd, &o->model);
-  cmd->add_option("--baselines", o->baselines, "Baselines to evaluate too: none, all, or a comma list");
+  cmd->add_option("--compare", o->compare, "Also evaluate these checkpoints (NAME=CHECKPOINT, repeatable) with GT subtitles");
+  cmd->add_option("--baselines", o->baselines, "Baselines to evaluate too: none (mean GT is always a row)");
   cmd->add_option("--split", o->split, "Dataset split")->check(CLI::IsMember({"train", "test"}));
-  add_llm_options(cmd, &o->llm);
   add_seed_option(cmd, &o->seed);
-  add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md, index.html)");
-  registry.add(cmd, [o] { not_built("eval"); });
+  add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md)");
+  registry.add(cmd, [o] { run_eval(*o); });
 }
 
 }  // namespace t2s::cli

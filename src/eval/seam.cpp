@@ -18,7 +18,7 @@ SeamStats seam_statistic(const MotionSequence& motion, const std::vector<int>& j
       is_join[j - 1] = 1;
       ++s.joins;
     }
-  std::vector<double> inside;
+  std::vector<double> inside, joined;
   for (int t = 0; t + 1 < T; ++t) {
     double sq = 0.0;
     auto add = [&](const std::vector<float>& v, std::size_t width) {
@@ -31,7 +31,7 @@ SeamStats seam_statistic(const MotionSequence& motion, const std::vector<int>& j
     add(motion.jaw_pose, 3);
     add(motion.neck_pose, 3);
     const double v = std::sqrt(sq);
-    if (is_join[t]) s.max_join = std::max(s.max_join, v);
+    if (is_join[t]) joined.push_back(v);
     else inside.push_back(v);
   }
   if (!inside.empty()) {
@@ -39,6 +39,11 @@ SeamStats seam_statistic(const MotionSequence& motion, const std::vector<int>& j
     for (double v : inside) sum += v;
     s.mean_inside = sum / static_cast<double>(inside.size());
     s.p99_inside = percentile(inside, 0.99);
+  }
+  for (double v : joined) {
+    s.max_join = std::max(s.max_join, v);
+    s.mean_join += v / static_cast<double>(joined.size());
+    s.joins_above_p99 += v > s.p99_inside;
   }
   return s;
 }

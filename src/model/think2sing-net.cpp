@@ -224,29 +224,35 @@ Think2SingNetImpl::Think2SingNetImpl(const ModelConfig& c, int num_ids, const Pl
 
 torch::Tensor Think2SingNetImpl::forward(const torch::Tensor& x_t, const torch::Tensor& t, const Conditions& cond) {
   // x_t: [B, L, X] -> x0_hat: [B, L, X]
-  return denoise(audio_encoder->forward(cond.audio), x_t, t, cond);
+  return denoise(audio_encoder->forward(cond.audio), x_t, t, subtitle_context(cond));
 }
 
-torch::Tensor Think2SingNetImpl::denoise(const torch::Tensor& audio_feat, const torch::Tensor& x_t,
-                                         const torch::Tensor& t, const Conditions& cond) {
-  // audio_feat: [B, L, D], x_t: [B, L, X], t: [B] -> [B, L, X]
-  auto z = initializer->forward(audio_feat, x_t, t);                                // shared latent [B, L, D]
-  const int64_t B = z.size(0), L = z.size(1), D = z.size(2);
+Think2SingNetImpl::SubtitleContext Think2SingNetImpl::subtitle_context(const Conditions& cond) {
+  // cond.audio: [B, L, 84] -> features [B, L, D], masks [B, L] per region
+  const int64_t B = cond.audio.size(0), L = cond.audio.size(1), D = config_.d_model;
+  const auto options = cond.audio.options();
   torch::Tensor emb = (cond.tokens.defined() && cond.tokens.size(0) > 0) ? text_encoder->forward(cond.tokens)
-                                                                           : torch::zeros({0, D}, z.options());
-  std::array<torch::Tensor, 4> out;
+                                                                         : torch::zeros({0, D}, options);
+  SubtitleContext ctx;
   for (int r = 0; r < 4; ++r) {
-    torch::Tensor f, mask;
     if (config_.uses_subtitles() && cond.layout[r].index.defined()) {
       RegionLayout layout = cond.layout[r];
       if (cond.keep.defined()) layout.index = layout.index.masked_fill(cond.keep.logical_not().unsqueeze(1), -1);
-      std::tie(f, mask) = subtitle_features->forward(emb, layout);
+      std::tie(ctx.features[r], ctx.masks[r]) = subtitle_features->forward(emb, layout);
     } else {
-      f = torch::zeros({B, L, D}, z.options());
-      mask = torch::zeros({B, L}, z.options().dtype(torch::kBool));
+      ctx.features[r] = torch::zeros({B, L, D}, options);
+      ctx.masks[r] = torch::zeros({B, L}, options.dtype(torch::kBool));
     }
-    out[r] = mappers[r]->forward(z, f, mask);
   }
+  return ctx;
+}
+
+torch::Tensor Think2SingNetImpl::denoise(const torch::Tensor& audio_feat, const torch::Tensor& x_t,
+                                         const torch::Tensor& t, const SubtitleContext& subtitles) {
+  // audio_feat: [B, L, D], x_t: [B, L, X], t: [B] -> [B, L, X]
+  auto z = initializer->forward(audio_feat, x_t, t);  // shared latent [B, L, D]
+  std::array<torch::Tensor, 4> out;
+  for (int r = 0; r < 4; ++r) out[r] = mappers[r]->forward(z, subtitles.features[r], subtitles.masks[r]);
   if (config_.uses_intensity())  // [neck 3, brows 10, eyes 12, mouth 20]
     return torch::cat({out[3], out[0], out[1], out[2]}, -1);
   return torch::cat({out[3], out[0] + out[1] + out[2]}, -1);  // [neck 3, expression E + jaw 3]
@@ -305,13 +311,20 @@ torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule,
     auto keep = cond.keep.defined() ? cond.keep : torch::ones({B}, noise.options().dtype(torch::kBool));
     both.keep = torch::cat({keep, torch::zeros({B}, keep.options())}, 0);
   }
+  const auto subtitles = net->subtitle_context(cfg ? both : cond);  // once for all steps
   const int64_t K = known.defined() ? known.size(1) : 0;
   auto noise_k = K > 0 ? noise.narrow(1, 0, K) : torch::Tensor();
+  // Soft replacement: frame i of the known span is held with weight m_i = (1 + cos(pi (i + 1) / (K + 1))) / 2,
+  // from ~1 at the start to ~0 at its end, so the constraint fades out instead of ending in a step.
+  torch::Tensor hold;  // [1, K, 1]
+  if (K > 0)
+    hold = torch::arange(1, K + 1, noise.options()).div(K + 1).mul(M_PI).cos().add(1).mul(0.5).view({1, K, 1});
   auto inpaint = [&](torch::Tensor x, int64_t t) {
     if (K == 0) return x;
     const double abar = schedule.alphas_cumprod[t].item<double>();
     x = x.clone();
-    x.narrow(1, 0, K).copy_(std::sqrt(abar) * known + std::sqrt(1.0 - abar) * noise_k);
+    auto span = x.narrow(1, 0, K);
+    span.copy_(hold * (std::sqrt(abar) * known + std::sqrt(1.0 - abar) * noise_k) + (1 - hold) * span);
     return x;
   };
   const auto ts = ddim_timesteps(schedule.steps(), steps);
@@ -320,11 +333,11 @@ torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule,
   for (std::size_t i = 0; i < ts.size(); ++i) {
     if (cfg) {
       auto t = torch::full({2 * B}, ts[i], noise.options().dtype(torch::kLong));
-      auto out = net->denoise(audio_feat, torch::cat({x, x}, 0), t, both);  // [2B, L, X]
+      auto out = net->denoise(audio_feat, torch::cat({x, x}, 0), t, subtitles);  // [2B, L, X]
       auto x0_c = out.narrow(0, 0, B), x0_u = out.narrow(0, B, B);
       x0 = x0_u + guidance * (x0_c - x0_u);
     } else {
-      x0 = net->denoise(audio_feat, x, torch::full({B}, ts[i], noise.options().dtype(torch::kLong)), cond);
+      x0 = net->denoise(audio_feat, x, torch::full({B}, ts[i], noise.options().dtype(torch::kLong)), subtitles);
     }
     if (i + 1 == ts.size()) break;
     const double abar = schedule.alphas_cumprod[ts[i]].item<double>();

@@ -164,9 +164,15 @@ class Think2SingNetImpl : public torch::nn::Module {
   Think2SingNetImpl(const ModelConfig& c, int num_ids, const PluggedEncoders& plugged = {});
   // x_t: [B, L, X], t: [B] -> x0_hat: [B, L, X] (X = config.x_dim(): [neck 3, brows 10, eyes 12, mouth 20])
   torch::Tensor forward(const torch::Tensor& x_t, const torch::Tensor& t, const Conditions& cond);
-  // The same with the audio encoder output precomputed (sampling reuses it): audio_feat [B, L, D].
+  // The subtitle side of the conditions — per region f_r [B, L, D] and mask M_r [B, L] — which does
+  // not depend on x_t or t, so sampling computes it once for all DDIM steps.
+  struct SubtitleContext {
+    std::array<torch::Tensor, 4> features, masks;
+  };
+  SubtitleContext subtitle_context(const Conditions& cond);
+  // forward() with the audio encoder output audio_feat [B, L, D] and the subtitle context precomputed.
   torch::Tensor denoise(const torch::Tensor& audio_feat, const torch::Tensor& x_t, const torch::Tensor& t,
-                        const Conditions& cond);
+                        const SubtitleContext& subtitles);
 
   const ModelConfig& config() const { return config_; }
   AudioEncoder audio_encoder{nullptr};
@@ -211,9 +217,10 @@ std::vector<int64_t> ddim_timesteps(int diffusion_steps, int steps);
 // Deterministic DDIM (eta = 0) from x_T = noise [B, L, X], with classifier-free guidance
 // x0 = x0_uncond + w (x0_cond - x0_uncond) when guidance != 1 (w = guidance; the conditional and
 // unconditional passes run as one batch of 2B). Returns the last x0 prediction [B, L, X].
-// Inpainting (long songs): `known` [B, K, X] (K <= L) fixes the first K frames — before every
+// Inpainting (long songs): `known` [B, K, X] (K <= L) holds the first K frames — before every
 // denoising step they are replaced by q(x_t | known) with the same noise (the replacement method of
-// MDM's in-betweening), so the rest of the window is generated as a continuation of them.
+// MDM's in-betweening), softly: with weight falling from 1 to 0 over the K frames (raised cosine), so
+// the rest of the window continues them without a kink where the constraint ends.
 torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
                           const torch::Tensor& noise, int steps, double guidance,
                           const torch::Tensor& known = {});

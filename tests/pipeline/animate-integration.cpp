@@ -23,12 +23,13 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(test::read_file(p)); }
 
-// The demo song animated once (with video) and shared by the tests of this file.
+// The demo song animated once (with video) per build of the binary and shared by the tests of this
+// file, which ctest runs as parallel processes (hence the locked shared folder).
 const fs::path& demo_run() {
   static const fs::path dir = [] {
-    fs::path d = test::scratch_dir("animate-demo");
-    auto r = test::run_think2sing("animate " + q(kSong) + " --lyrics " + q(kLyrics) + " -o " + q(d));
-    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::string error;
+    fs::path d = test::shared_test_data("animate-demo", {"animate " + q(kSong) + " --lyrics " + q(kLyrics) + " -o {root}"}, &error);
+    EXPECT_TRUE(error.empty()) << error;
     return d;
   }();
   return dir;
@@ -121,19 +122,20 @@ TEST(Animate, EditedSubtitleChangesTheMotionOnlyFromTheEdit) {
   const fs::path base = test::scratch_dir("animate-edit-base");
   const fs::path edited_dir = test::scratch_dir("animate-edit-edited");
   const fs::path again_dir = test::scratch_dir("animate-edit-again");
-  // the reasoned subtitles, regenerated from the file (the editing loop's starting point)
-  auto subs = load_motion_subtitles(demo_run() / "subtitles.srt");
-  test::write_file(base / "base.srt", write_motion_subtitles(subs));
-  std::vector<MotionSubtitle> edited;
-  for (const auto& s : subs) {  // the mouth lane between 10 and 14 s is replaced (events trimmed)
+  // The reasoned subtitles with the mouth lane emptied between 10 and 14 s (events trimmed) as the
+  // base, and the same plus `mouth: smile strongly` over 10-14 s as the edit.
+  std::vector<MotionSubtitle> trimmed;
+  for (const auto& s : load_motion_subtitles(demo_run() / "subtitles.srt")) {
     if (s.region != Region::kMouth || s.end <= 10.0 || s.start >= 14.0) {
-      edited.push_back(s);
+      trimmed.push_back(s);
       continue;
     }
-    if (s.start < 10.0) edited.push_back({s.start, 10.0, s.region, s.description});
-    if (s.end > 14.0) edited.push_back({14.0, s.end, s.region, s.description});
+    if (s.start < 10.0) trimmed.push_back({s.start, 10.0, s.region, s.description});
+    if (s.end > 14.0) trimmed.push_back({14.0, s.end, s.region, s.description});
   }
+  std::vector<MotionSubtitle> edited = trimmed;
   edited.push_back({10.0, 14.0, Region::kMouth, "smile strongly"});
+  test::write_file(base / "base.srt", write_motion_subtitles(trimmed));
   test::write_file(base / "edited.srt", write_motion_subtitles(edited));
 
   const std::string common = "animate " + q(kSong) + " --lyrics " + q(kLyrics) + " --no-video --seed 7 ";

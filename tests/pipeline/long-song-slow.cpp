@@ -28,13 +28,17 @@ TEST(AnimateLong, TenMinuteSongHasNoSeam) {
   EXPECT_EQ(g.at("frames").get<int>(), 18000);
   EXPECT_GT(g.at("windows").get<int>(), 150);
   const auto& seam = g.at("seam");
-  const double max_join = seam.at("max_join_velocity").get<double>();
-  const double p99 = seam.at("p99_inside_velocity").get<double>();
-  RecordProperty("max_join_velocity", std::to_string(max_join));
-  RecordProperty("p99_inside_velocity", std::to_string(p99));
+  const int joins = seam.at("joins").get<int>();
+  EXPECT_GT(joins, 300);
+  for (const char* k : {"mean_join_velocity", "mean_inside_velocity", "joins_above_p99_inside", "max_join_velocity",
+                        "p99_inside_velocity"})
+    RecordProperty(k, seam.at(k).dump());
   RecordProperty("generate_s", std::to_string(run.at("timings_s").at("generate").get<double>()));
-  EXPECT_GT(seam.at("joins").get<int>(), 300);
-  EXPECT_LE(max_join, p99) << "the largest frame-to-frame velocity at a window join exceeds the 99th percentile inside windows";
+  // Joins no rougher than the rest (eval/seam.h): mean velocity within 10 % of the inside mean and
+  // at most 1 + 2 % of joins above the inside 99th percentile (hard inpainting: 1.40x and 10 of 398).
+  EXPECT_LE(seam.at("mean_join_velocity").get<double>(), 1.1 * seam.at("mean_inside_velocity").get<double>()) << seam.dump();
+  EXPECT_LE(seam.at("joins_above_p99_inside").get<int>(), 1 + 0.02 * joins) << seam.dump();
+  EXPECT_TRUE(seam.at("seamless").get<bool>()) << seam.dump();
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "test-support.h"
@@ -27,7 +30,8 @@ struct Inputs {
 const Inputs& inputs() {
   static const Inputs in = [] {
     Inputs i;
-    i.dir = test::scratch_dir("render-integration");
+    // per process: ctest runs each test of this file as its own process, in parallel
+    i.dir = test::scratch_dir("render-integration-" + std::to_string(::getpid()));
     const auto head = load_head_model("t2s-head-v1");
     auto m = MotionSequence::zeros(static_cast<std::size_t>(kSeconds * 30), head->num_expressions(), 30.0f, head->id());
     m.expression_names = head->expression_names();

@@ -28,7 +28,7 @@ namespace t2s {
 
 struct GenerateOptions {
   std::uint64_t seed = 0;
-  double guidance = 1.0;  // classifier-free guidance w (1 = conditional only)
+  double guidance = 1.5;  // classifier-free guidance w (1 = conditional only, half the cost)
   int steps = 20;         // DDIM steps
   int overlap = -1;       // frames shared by consecutive windows; -1 = window / 4
 };

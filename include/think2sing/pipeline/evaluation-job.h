@@ -1,0 +1,46 @@
+#pragma once
+// `think2sing eval`: the paper's comparison table on a dataset split. For every clip of the split
+// the ground-truth motion is compared (eval/metric-set.h) with
+//   mean-gt          the static mean ground-truth pose (the paper's reference row)
+//   gt-subtitles     the model conditioned on the clip's annotated motion subtitles
+//   sing-cot         the model conditioned on offline Sing-CoT subtitles (AGRA over the model's
+//                    index; the clip's own lines are the query, discretised with the index's
+//                    global thresholds as for an unseen singer)
+// plus any extra checkpoints (`extra_models`, e.g. variants trained with --variant), conditioned
+// on the GT subtitles. Set-level FID_fm / FID_dfm / SND per row.
+//
+// Not built yet (issue 9): the FaceFormer-style regression baseline, the HTML report with plots.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "think2sing/core/progress.h"
+#include "think2sing/eval/metric-set.h"
+
+namespace t2s {
+
+struct EvaluationRequest {
+  std::filesystem::path data_dir;
+  std::string split = "test";
+  std::string model;  // empty = the embedded default
+  std::vector<std::pair<std::string, std::filesystem::path>> extra_models;  // (row name, checkpoint)
+  std::uint64_t seed = 0;
+  std::filesystem::path output_dir;  // metrics.json, metrics.md
+};
+
+struct EvaluationRow {
+  std::string name;
+  std::int64_t parameters = 0;  // 0 for mean-gt
+  MetricSummary summary;
+};
+
+// Runs every row over the split and writes metrics.json and metrics.md atomically. Progress: clips.
+std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& request, const Progress& progress = {});
+
+// The paper's column layout: | method | LVE | FVE | Freeze | FID_fm | FID_dfm | SND | FDD | BA | params | ...
+std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::string& title);
+
+}  // namespace t2s
