@@ -37,7 +37,7 @@ void run_eval(const EvalOptions& o) {
   ProgressBar bar("eval", "clips");
   const auto rows = run_evaluation(r, bar.progress());
   bar.finish();
-  log_info("wrote {}/metrics.json and metrics.md ({} rows)", o.output, rows.size());
+  log_info("wrote {}/metrics.json, metrics.md and index.html ({} rows)", o.output, rows.size());
   std::fputs(metrics_markdown(rows, "think2sing eval").c_str(), stdout);
 }
 }  // namespace
@@ -51,7 +51,7 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--baselines", o->baselines, "Baselines to evaluate too: none (mean GT is always a row)");
   cmd->add_option("--split", o->split, "Dataset split")->check(CLI::IsMember({"train", "test"}));
   add_seed_option(cmd, &o->seed);
-  add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md)");
+  add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md, index.html)");
   registry.add(cmd, [o] { run_eval(*o); });
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "think2sing/audio/acoustic-descriptors.h"
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/motion/motion-file.h"
@@ -13,6 +15,7 @@
 #include "think2sing/model/generator.h"
 #include "think2sing/model/model-bundle.h"
 #include "think2sing/reasoning/sing-cot.h"
+#include "think2sing/report/svg-chart.h"
 #include "think2sing/retrieval/agra-index.h"
 
 namespace t2s {
@@ -43,6 +46,82 @@ SingCotInput query_lines(const ClipRecord& rec, const AgraIndex& index) {
     in.lines.push_back(a);
   }
   return in;
+}
+
+// One curve per region for the report: the mean of the region's ARKit blendshape weights
+// (brow*, eye*, mouth* + jaw*), the neck's pitch for the neck.
+std::vector<double> region_curve(const MotionSequence& m, Region r) {
+  std::vector<std::size_t> channels;
+  const char* prefix = r == Region::kEyebrows ? "brow" : r == Region::kEyes ? "eye" : "mouth";
+  for (std::size_t k = 0; k < m.expression_names.size(); ++k)
+    if (m.expression_names[k].rfind(prefix, 0) == 0 || (r == Region::kMouth && m.expression_names[k].rfind("jaw", 0) == 0))
+      channels.push_back(k);
+  std::vector<double> y(m.frames(), 0.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    if (r == Region::kNeck) {
+      y[t] = m.neck_pose[t * 3];
+      continue;
+    }
+    for (std::size_t k : channels) y[t] += m.expression[t * m.num_expressions + k] / static_cast<double>(channels.size());
+  }
+  return y;
+}
+
+// Scaled to [0, 1] (a flat curve becomes 0).
+std::vector<double> unit_range(std::vector<double> v) {
+  if (v.empty()) return v;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  const double a = *lo, span = *hi - *lo;
+  for (double& x : v) x = span > 0 ? (x - a) / span : 0.0;
+  return v;
+}
+
+// index.html: a bar chart per metric over the rows, then for the first clip GT vs generated curves per
+// region with the GT subtitles as bands, and jaw opening vs loudness with the music beats.
+std::string report_html(const std::vector<EvaluationRow>& rows, const std::string& clip, const MotionSequence& gt,
+                        const MotionSequence& generated, const FrameFeatures& features,
+                        const std::vector<MotionSubtitle>& subtitles, const std::vector<double>& beats,
+                        const std::string& table_md) {
+  std::string html = "<!doctype html><html><head><meta charset=\"utf-8\"><title>think2sing eval</title>"
+                     "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto}svg{display:block;margin:1em 0}"
+                     "pre{background:#f4f4f4;padding:1em;overflow-x:auto}</style></head><body><h1>think2sing eval</h1><pre>" +
+                     xml_escape(table_md) + "</pre>";
+  std::vector<std::string> names;
+  for (const auto& r : rows) names.push_back(r.name);
+  auto bars = [&](const std::string& title, auto value) {
+    BarSeries b{title, {}};
+    for (const auto& r : rows) b.values.push_back(value(r.summary));
+    html += svg_bar_chart(title, names, {b}, title);
+  };
+  bars("LVE (mm)", [](const MetricSummary& m) { return m.lve_mm; });
+  bars("FVE (mm)", [](const MetricSummary& m) { return m.fve_mm; });
+  bars("Freeze (%)", [](const MetricSummary& m) { return m.freeze_rate_percent; });
+  bars("SND", [](const MetricSummary& m) { return m.fid ? m.fid->snd : 0.0; });
+  bars("BA", [](const MetricSummary& m) { return m.ba.value_or(0.0); });
+  html += "<h2>" + xml_escape(clip) + ": ground truth vs the model with GT subtitles</h2>";
+  std::vector<double> time(std::min(gt.frames(), generated.frames()));
+  for (std::size_t t = 0; t < time.size(); ++t) time[t] = t / gt.fps;
+  auto cut = [&](std::vector<double> v) {
+    v.resize(time.size());
+    return v;
+  };
+  for (Region r : kAllRegions) {
+    std::vector<Band> bands;
+    for (const auto& sub : subtitles)
+      if (sub.region == r) bands.push_back({sub.start, sub.end, sub.description});
+    const std::string what = r == Region::kNeck ? "neck pitch (rad)" : "mean blendshape weight";
+    html += svg_line_chart(std::string(region_name(r)) + ": " + what,
+                           {{"ground truth", time, cut(region_curve(gt, r))}, {"generated", time, cut(region_curve(generated, r))}},
+                           "seconds", what, bands);
+  }
+  std::vector<double> loud(features.loudness_dbfs.begin(), features.loudness_dbfs.end());
+  for (double& l : loud) l = std::max(l, -60.0);
+  std::vector<double> jaw(generated.frames());
+  for (std::size_t t = 0; t < jaw.size(); ++t) jaw[t] = generated.jaw_pose[t * 3];
+  html += svg_line_chart("jaw opening (generated) vs vocal loudness, music beats as markers",
+                         {{"jaw opening (scaled)", time, cut(unit_range(jaw))}, {"loudness (scaled)", time, cut(unit_range(loud))}},
+                         "seconds", "0-1", {}, beats);
+  return html + "</body></html>\n";
 }
 
 std::string fmt_opt(const std::optional<double>& v, const char* f = "{:.4f}") {
@@ -98,6 +177,13 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
 
   GenerateOptions g;
   g.seed = q.seed;
+  struct FirstClip {
+    std::string name;
+    MotionSequence gt, generated;
+    FrameFeatures features;
+    std::vector<MotionSubtitle> subtitles;
+    std::vector<double> beats;
+  } first;
   auto backend = make_offline_reasoner();
   for (std::size_t c = 0; c < clips.size(); ++c) {
     const fs::path dir = q.data_dir / "clips" / clips[c];
@@ -116,6 +202,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     generated.push_back({generator.generate(features, rec.subtitles, g), &rec.subtitles});
     generated.push_back({generator.generate(features, reasoned.subtitles, g), &reasoned.subtitles});
     for (const auto& [name, e] : extras) generated.push_back({e.generate(features, rec.subtitles, g), &rec.subtitles});
+    if (c == 0) first = {clips[c], gt, generated[1].first, features, rec.subtitles, rec.beats};
     for (std::size_t r = 0; r < rows.size(); ++r) {
       EvaluationInputs inputs;
       inputs.music_beats_s = &rec.beats;
@@ -145,9 +232,11 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   }
   fs::create_directories(q.output_dir);
   write_file_atomic(q.output_dir / "metrics.json", report.dump(2) + "\n");
-  write_file_atomic(q.output_dir / "metrics.md",
-                    metrics_markdown(out, fmt::format("Evaluation on {} ({} split, {} clips)", q.data_dir.string(),
-                                                      q.split, clips.size())));
+  const std::string md =
+      metrics_markdown(out, fmt::format("Evaluation on {} ({} split, {} clips)", q.data_dir.string(), q.split, clips.size()));
+  write_file_atomic(q.output_dir / "metrics.md", md);
+  write_file_atomic(q.output_dir / "index.html", report_html(out, first.name, first.gt, first.generated, first.features,
+                                                             first.subtitles, first.beats, md));
   return out;
 }
 

@@ -26,11 +26,15 @@ TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {
   EXPECT_EQ(rows[0].at("name"), "mean GT (static)");
   EXPECT_DOUBLE_EQ(mean_gt.at("freeze_rate_percent").get<double>(), 100.0);
   EXPECT_GT(mean_gt.at("lve_mm").get<double>(), 0.0);
-  // the trained model follows its training songs better than the static pose does
+  // on unseen synthetic songs (another seed than the model's corpus) the model with GT subtitles
+  // is closer to the performer than the static pose (LVE 4.89 vs 5.13 mm, SND 0.48 vs 0.56 here)
   EXPECT_LT(model.at("lve_mm").get<double>(), mean_gt.at("lve_mm").get<double>()) << report.dump(2);
   EXPECT_LT(model.at("freeze_rate_percent").get<double>(), 100.0);
   EXPECT_LT(model.at("snd").get<double>(), mean_gt.at("snd").get<double>()) << report.dump(2);
   EXPECT_TRUE(fs::exists(out / "metrics.md"));
+  const std::string html = test::read_file(out / "index.html");
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  for (const char* region : {"eyebrows", "eyes", "mouth", "neck"}) EXPECT_NE(html.find(region), std::string::npos) << region;
 
   r = test::run_think2sing("eval '" + (root / "data").string() + "' --baselines all -o '" + (out / "x").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;

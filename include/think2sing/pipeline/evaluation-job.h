@@ -9,7 +9,9 @@
 // plus any extra checkpoints (`extra_models`, e.g. variants trained with --variant), conditioned
 // on the GT subtitles. Set-level FID_fm / FID_dfm / SND per row.
 //
-// Not built yet (issue 9): the FaceFormer-style regression baseline, the HTML report with plots.
+// Writes metrics.json, metrics.md and index.html (bar charts per metric; for the first clip GT vs
+// generated curves per region with the subtitles as bands, jaw opening vs loudness with beats).
+// Not built yet (issue 9): the FaceFormer-style regression baseline.
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -28,7 +30,7 @@ struct EvaluationRequest {
   std::string model;  // empty = the embedded default
   std::vector<std::pair<std::string, std::filesystem::path>> extra_models;  // (row name, checkpoint)
   std::uint64_t seed = 0;
-  std::filesystem::path output_dir;  // metrics.json, metrics.md
+  std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html
 };
 
 struct EvaluationRow {
@@ -37,7 +39,7 @@ struct EvaluationRow {
   MetricSummary summary;
 };
 
-// Runs every row over the split and writes metrics.json and metrics.md atomically. Progress: clips.
+// Runs every row over the split and writes the report files atomically. Progress: clips.
 std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& request, const Progress& progress = {});
 
 // The paper's column layout: | method | LVE | FVE | Freeze | FID_fm | FID_dfm | SND | FDD | BA | params | ...
