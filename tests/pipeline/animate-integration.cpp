@@ -101,6 +101,29 @@ TEST(Animate, HeadGlbPassesTheKhronosValidator) {
   EXPECT_EQ(report.at("numErrors").get<int>(), 0) << r.output;
 }
 
+// three.js (GLTFLoader + AnimationMixer in headless Chromium) plays animate's head.glb: the morph
+// influences it samples are the motion's blendshape weights at those times.
+TEST(Animate, HeadGlbPlaysInThreeJs) {
+  const fs::path js = fs::path(T2S_SOURCE_DIR) / "tests" / "export" / "js";
+  ASSERT_TRUE(fs::exists(js / "node_modules" / "playwright-core")) << "run `npm ci --prefix " << js.string() << "`";
+  const fs::path out = test::scratch_dir("animate-three");
+  auto r = test::run_command("cd " + q(js) + " && node three-check.mjs " + q(demo_run() / "head.glb") + " 5,11 " +
+                             q(out / "three.json") + " " + q(out / "head.png") + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto three = read_json(out / "three.json");
+  const MotionSequence m = read_motion(demo_run() / "motion.npz");
+  ASSERT_EQ(three.at("samples").size(), 2u);
+  for (const auto& sample : three.at("samples")) {
+    const std::size_t frame = static_cast<std::size_t>(std::lround(sample.at("time").get<double>() * m.fps));
+    for (const char* name : {"mouthSmileLeft", "browInnerUp", "eyeBlinkLeft"}) {
+      auto it = std::find(m.expression_names.begin(), m.expression_names.end(), name);
+      ASSERT_NE(it, m.expression_names.end());
+      const double want = m.expression[frame * m.num_expressions + static_cast<std::size_t>(it - m.expression_names.begin())];
+      EXPECT_NEAR(sample.at("morph").at(name).get<double>(), want, 1e-3) << name << " at frame " << frame;
+    }
+  }
+}
+
 std::vector<float> channel(const MotionSequence& m, const std::string& name) {
   auto it = std::find(m.expression_names.begin(), m.expression_names.end(), name);
   EXPECT_NE(it, m.expression_names.end()) << name;
