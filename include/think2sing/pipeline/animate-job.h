@@ -2,8 +2,9 @@
 // The main job (`think2sing animate`, the studio's jobs): song (+ lyrics) -> analysis -> motion
 // subtitles (AGRA + Sing-CoT, or the user's edited file) -> generator + Intensity2Motion -> motion
 // on the model's head -> analysis.json, subtitles.srt, motion.npz, head.glb, livelink.csv,
-// preview.mp4 and run.json in one output folder. Every file is written atomically; a failed run
-// leaves the files of earlier runs in the folder untouched (each is replaced only when complete).
+// preview.mp4 and run.json in one output folder. Every file is written atomically (replaced only
+// when complete); inputs and the model are checked before anything is written, and run.json comes
+// last, so a run that fails midway leaves no partial file and no run.json of its own.
 //
 // Thread-safety: one job per thread (each loads its own Generator).
 #include <cstdint>
