@@ -34,6 +34,9 @@ Generator& Generator::operator=(Generator&&) noexcept = default;
 const ModelConfig& Generator::config() const { return impl_->config; }
 const std::string& Generator::head_model() const { return impl_->config.head_model; }
 int Generator::window() const { return impl_->window; }
+int Generator::overlap(const GenerateOptions& options) const {
+  return options.overlap < 0 ? impl_->window / 4 : options.overlap;
+}
 std::int64_t Generator::parameters() const { return impl_->parameters; }
 int Generator::trained_steps() const { return impl_->step; }
 
@@ -115,7 +118,7 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   if (T == 0) return out;
   const std::vector<float> audio = audio_channels(features);
   const int L = std::min(g.window, T);
-  const std::vector<int> starts = window_starts(T, g.window, options.overlap < 0 ? g.window / 4 : options.overlap);
+  const std::vector<int> starts = window_starts(T, g.window, overlap(options));
   auto& net = const_cast<model::GeneratorNet&>(g.net);
   // Final (blended) x0 and motion of every frame, normalised: [T, X] and [T, M].
   auto x_all = torch::zeros({T, X});

@@ -144,7 +144,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   }
   clock.stop();
 
-  const int overlap = r.generate.overlap < 0 ? generator.window() / 4 : r.generate.overlap;
+  const int overlap = generator.overlap(r.generate);
   const std::vector<int> starts = window_starts(static_cast<int>(motion.frames()), generator.window(), overlap);
   std::vector<int> joins;  // where a window's contribution starts (cross-fade begins) or the previous one ends
   for (std::size_t w = 1; w < starts.size(); ++w) {

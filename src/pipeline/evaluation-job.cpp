@@ -29,25 +29,6 @@ struct Row {
   std::unique_ptr<MotionFeatureMoments> generated;
 };
 
-// The clip's lines as Sing-CoT's query: levels from the index's global thresholds.
-SingCotInput query_lines(const ClipRecord& rec, const AgraIndex& index) {
-  SingCotInput in;
-  in.duration = rec.duration;
-  std::vector<AcousticDescriptors> d;
-  for (const auto& l : rec.lines) d.push_back(l.descriptors);
-  discretise(d, index.thresholds());
-  for (std::size_t i = 0; i < rec.lines.size(); ++i) {
-    AnalyzedLine a;
-    a.start = rec.lines[i].start;
-    a.end = rec.lines[i].end;
-    a.text = rec.lines[i].text;
-    a.syllables = rec.lines[i].syllables;
-    a.descriptors = d[i];
-    in.lines.push_back(a);
-  }
-  return in;
-}
-
 // One curve per region for the report: the mean of the region's ARKit blendshape weights
 // (brow*, eye*, mouth* + jaw*), the neck's pitch for the neck.
 std::vector<double> region_curve(const MotionSequence& m, Region r) {
@@ -129,6 +110,24 @@ std::string fmt_opt(const std::optional<double>& v, const char* f = "{:.4f}") {
 }
 }  // namespace
 
+SingCotInput clip_query(const ClipRecord& rec, const DescriptorThresholds& thresholds) {
+  SingCotInput in;
+  in.duration = rec.duration;
+  std::vector<AcousticDescriptors> d;
+  for (const auto& l : rec.lines) d.push_back(l.descriptors);
+  discretise(d, thresholds);
+  for (std::size_t i = 0; i < rec.lines.size(); ++i) {
+    AnalyzedLine a;
+    a.start = rec.lines[i].start;
+    a.end = rec.lines[i].end;
+    a.text = rec.lines[i].text;
+    a.syllables = rec.lines[i].syllables;
+    a.descriptors = d[i];
+    in.lines.push_back(a);
+  }
+  return in;
+}
+
 std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::string& title) {
   std::string md = "# " + title + "\n\n";
   md += "| method | LVE (mm) ↓ | FVE (mm) ↓ | Freeze (%) ↓ | FID_fm ↓ | FID_Δfm ↓ | SND ↓ | FDD (10⁻²) ↓ | BA ↑ | "
@@ -195,7 +194,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     const FrameFeatures features = read_frame_features(dir / "features.t2sf");
     gt_moments.add(gt);
     SingCotOptions cot;
-    const SingCotResult reasoned = run_sing_cot(query_lines(rec, index), &index, *backend, cot);
+    const SingCotResult reasoned = run_sing_cot(clip_query(rec, index.thresholds()), &index, *backend, cot);
 
     std::vector<std::pair<MotionSequence, const std::vector<MotionSubtitle>*>> generated;
     generated.push_back({mean_gt_sequence(gt), nullptr});

@@ -13,6 +13,7 @@
 
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
+#include "think2sing/pipeline/evaluation-job.h"
 #include "think2sing/reasoning/sing-cot.h"
 #include "think2sing/reasoning/subtitle-match.h"
 #include "test-support.h"
@@ -36,21 +37,7 @@ class SingCotCorpus : public ::testing::Test {
   // singer's (the index's global thresholds), and the annotated subtitles as ground truth.
   static std::pair<SingCotInput, std::vector<MotionSubtitle>> clip(const std::string& name, const AgraIndex& index) {
     const ClipRecord rec = read_clip_record(root / "data" / "clips" / name / "record.json");
-    SingCotInput in;
-    in.duration = rec.duration;
-    std::vector<AcousticDescriptors> d;
-    for (const auto& l : rec.lines) d.push_back(l.descriptors);
-    discretise(d, index.thresholds());
-    for (std::size_t i = 0; i < rec.lines.size(); ++i) {
-      AnalyzedLine a;
-      a.start = rec.lines[i].start;
-      a.end = rec.lines[i].end;
-      a.text = rec.lines[i].text;
-      a.syllables = rec.lines[i].syllables;
-      a.descriptors = d[i];
-      in.lines.push_back(a);
-    }
-    return {in, rec.subtitles};
+    return {clip_query(rec, index.thresholds()), rec.subtitles};
   }
 
   static fs::path root;

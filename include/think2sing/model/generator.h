@@ -57,6 +57,7 @@ class Generator {
   const ModelConfig& config() const;
   const std::string& head_model() const;
   int window() const;           // frames per generated window (the training window)
+  int overlap(const GenerateOptions& options) const;  // options.overlap, or window() / 4 when < 0
   std::int64_t parameters() const;
   int trained_steps() const;
 
