@@ -110,24 +110,6 @@ std::string fmt_opt(const std::optional<double>& v, const char* f = "{:.4f}") {
 }
 }  // namespace
 
-SingCotInput clip_query(const ClipRecord& rec, const DescriptorThresholds& thresholds) {
-  SingCotInput in;
-  in.duration = rec.duration;
-  std::vector<AcousticDescriptors> d;
-  for (const auto& l : rec.lines) d.push_back(l.descriptors);
-  discretise(d, thresholds);
-  for (std::size_t i = 0; i < rec.lines.size(); ++i) {
-    AnalyzedLine a;
-    a.start = rec.lines[i].start;
-    a.end = rec.lines[i].end;
-    a.text = rec.lines[i].text;
-    a.syllables = rec.lines[i].syllables;
-    a.descriptors = d[i];
-    in.lines.push_back(a);
-  }
-  return in;
-}
-
 std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::string& title) {
   std::string md = "# " + title + "\n\n";
   md += "| method | LVE (mm) ↓ | FVE (mm) ↓ | Freeze (%) ↓ | FID_fm ↓ | FID_Δfm ↓ | SND ↓ | FDD (10⁻²) ↓ | BA ↑ | "

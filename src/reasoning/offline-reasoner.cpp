@@ -104,19 +104,24 @@ class OfflineReasoner final : public SingCotBackend {
         chosen.push_back(nullptr);
         continue;
       }
-      // Each region of a line transfers the events of one exemplar; feedback on a region of the
-      // line moves that region to its next-best exemplar.
+      // Each region of a line transfers the events of one exemplar, the best by that region's AGRA
+      // score; feedback on a region of the line moves that region to its next-best exemplar.
       nlohmann::json picks = nlohmann::json::object();
-      for (Region region : kAllRegions) {
+      for (std::size_t r = 0; r < kAllRegions.size(); ++r) {
+        const Region region = kAllRegions[r];
         int& rank = rank_[i][static_cast<std::size_t>(region)];
         if (needs_other_exemplar(fb, line, region)) ++rank;
-        const auto& e = ex[std::min<std::size_t>(static_cast<std::size_t>(rank), ex.size() - 1)];
+        std::vector<const Exemplar*> order;
+        for (const auto& e : ex) order.push_back(&e);
+        std::stable_sort(order.begin(), order.end(),
+                         [r](const Exemplar* a, const Exemplar* b) { return a->region_score[r] > b->region_score[r]; });
+        const auto& e = *order[std::min<std::size_t>(static_cast<std::size_t>(rank), order.size() - 1)];
         for (auto s : e.events) {
           if (s.region != region) continue;
           s.line_number = line + 1;
           d.subtitles.push_back(std::move(s));
         }
-        picks[std::string(region_name(region))] = {{"line_id", e.line_id}, {"rank", rank}, {"score", e.score}};
+        picks[std::string(region_name(region))] = {{"line_id", e.line_id}, {"rank", rank}, {"score", e.region_score[r]}};
       }
       chosen.push_back(picks);
     }

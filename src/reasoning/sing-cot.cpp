@@ -281,9 +281,10 @@ SingCotResult run_sing_cot(const SingCotInput& in, const AgraIndex* index, SingC
       for (std::size_t i = 0; i < in.lines.size(); ++i) {
         const auto& l = in.lines[i];
         if (index) {
-          AgraQuery q{l.start, l.end, l.text, l.descriptors.volume, l.descriptors.pitch, l.descriptors.rate, std::nullopt};
+          AgraQuery q{l.start, l.end, l.text, l.descriptors.volume, l.descriptors.pitch, l.descriptors.rate, std::nullopt,
+                      options.exclude_song};
           if (i < result.emotion.lines.size()) q.emotion = result.emotion.lines[i];
-          exemplars[i] = index->query(q, options.retrieval, options.top_k, options.weights);
+          exemplars[i] = index->query(q, options.retrieval, options.top_k, options.weights.value_or(index->weights()));
         }
         nlohmann::json ids = nlohmann::json::array();
         for (const auto& e : exemplars[i]) ids.push_back({{"line_id", e.line_id}, {"text", e.text}, {"score", e.score}});

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <numeric>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
@@ -197,13 +199,17 @@ AgraIndex::AgraIndex(const fs::path& path) : path_(fs::is_directory(path) ? path
       throw InputError(path_.string(), fmt::format("AGRA index format '{}', expected {}", m["format_version"], kAgraIndexVersion));
     thresholds_ = thresholds_from_json(nlohmann::json::parse(m["thresholds"]), path_.string());
     thresholds_.source = "global";
+    if (auto w = m.find("weights"); w != m.end() && !w->second.empty()) {
+      weights_ = AgraWeights::from_json(nlohmann::json::parse(w->second));
+      tuned_ = true;
+    }
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
     throw InputError(path_.string(), std::string("not an AGRA index: ") + e.what());
   }
   auto st = db_->prepare(
-      "SELECT id, clip, start, end, text, emotion, volume_level, pitch_level, rate_level FROM agra_lines ORDER BY id");
+      "SELECT id, clip, start, end, text, emotion, volume_level, pitch_level, rate_level, song_id FROM agra_lines ORDER BY id");
   std::unordered_map<std::int64_t, std::size_t> pos;
   while (st.step()) {
     Line l;
@@ -215,6 +221,7 @@ AgraIndex::AgraIndex(const fs::path& path) : path_(fs::is_directory(path) ? path
     l.volume = parse_level(st.column_text(6));
     l.pitch = parse_level(st.column_text(7));
     l.rate = parse_level(st.column_text(8));
+    l.song = st.column_text(9);
     pos[l.id] = lines_.size();
     lines_.push_back(std::move(l));
   }
@@ -228,6 +235,49 @@ AgraIndex::AgraIndex(const fs::path& path) : path_(fs::is_directory(path) ? path
 }
 
 AgraIndex::~AgraIndex() = default;
+
+AgraWeights AgraWeights::uniform(double level, double emotion) {
+  AgraWeights w;
+  for (auto& r : w.regions) r = {level / 3, level / 3, level / 3, emotion, 0.0};
+  return w;
+}
+
+nlohmann::json AgraWeights::to_json() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const auto& w = regions[r];
+    j[std::string(region_name(kAllRegions[r]))] = {
+        {"volume", w.volume}, {"pitch", w.pitch}, {"rate", w.rate}, {"emotion", w.emotion}, {"duration", w.duration}};
+  }
+  return j;
+}
+
+AgraWeights AgraWeights::from_json(const nlohmann::json& j) {
+  AgraWeights w;
+  for (std::size_t r = 0; r < w.regions.size(); ++r) {
+    const auto& o = j.at(std::string(region_name(kAllRegions[r])));
+    auto& x = w.regions[r];
+    x.volume = o.at("volume").get<double>();
+    x.pitch = o.at("pitch").get<double>();
+    x.rate = o.at("rate").get<double>();
+    x.emotion = o.at("emotion").get<double>();
+    x.duration = o.at("duration").get<double>();
+  }
+  return w;
+}
+
+void store_agra_weights(const fs::path& path, const AgraWeights& weights, const nlohmann::json& report) {
+  { AgraIndex check(path); }  // an AGRA index of this version, or InputError
+  const fs::path file = fs::is_directory(path) ? path / "agra.sqlite" : path;
+  Database db(file, false);
+  db.transaction([&] {
+    auto st = db.prepare("INSERT OR REPLACE INTO agra_meta(key, value) VALUES (?, ?)");
+    st.bind(1, std::string_view("weights"))
+        .bind(2, std::string_view(weights.to_json().dump()))
+        .run();
+    st.bind(1, std::string_view("weights_report")).bind(2, std::string_view(report.dump())).run();
+  });
+}
 
 std::vector<Exemplar> AgraIndex::query(const AgraQuery& q, RetrievalMode mode, int k, const AgraWeights& weights) const {
   std::vector<Exemplar> out;
@@ -246,7 +296,9 @@ std::vector<Exemplar> AgraIndex::query(const AgraQuery& q, RetrievalMode mode, i
     }
     for (auto& [id, s] : bm25) s = best > 0.0 ? s / best : 0.0;
   }
+  const double query_duration = q.end - q.start;
   for (const auto& l : lines_) {
+    if (!q.exclude_song.empty() && l.song == q.exclude_song) continue;
     auto it = bm25.find(l.id);
     if (mode == RetrievalMode::kLyrics && it == bm25.end()) continue;
     Exemplar e;
@@ -259,19 +311,42 @@ std::vector<Exemplar> AgraIndex::query(const AgraQuery& q, RetrievalMode mode, i
     e.rate = l.rate;
     e.duration = l.duration;
     e.bm25 = it == bm25.end() ? 0.0 : it->second;
-    e.score = e.bm25;
+    e.region_score.fill(e.bm25);
     if (mode == RetrievalMode::kAgra) {
-      e.level_agreement = (q.volume && q.volume == l.volume) + (q.pitch && q.pitch == l.pitch) + (q.rate && q.rate == l.rate);
+      const bool volume = q.volume && q.volume == l.volume, pitch = q.pitch && q.pitch == l.pitch, rate = q.rate && q.rate == l.rate;
+      e.level_agreement = volume + pitch + rate;
       e.emotion_match = q.emotion && q.emotion == l.emotion;
-      e.score += weights.level * e.level_agreement / 3.0 + (e.emotion_match ? weights.emotion : 0.0);
+      if (query_duration > 0.0 && l.duration > 0.0)
+        e.duration_similarity = std::max(0.0, 1.0 - std::abs(std::log(query_duration / l.duration)) / std::log(2.0));
+      for (std::size_t r = 0; r < e.region_score.size(); ++r) {
+        const auto& w = weights.regions[r];
+        e.region_score[r] += w.volume * volume + w.pitch * pitch + w.rate * rate + (e.emotion_match ? w.emotion : 0.0) +
+                             w.duration * e.duration_similarity;
+      }
     }
+    e.score = 0.0;
+    for (double s : e.region_score) e.score += s / static_cast<double>(e.region_score.size());
     out.push_back(std::move(e));
   }
+  // The union of every region's top k.
   const auto n = std::min<std::size_t>(static_cast<std::size_t>(k), out.size());
-  std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n), out.end(), [](const Exemplar& a, const Exemplar& b) {
+  std::vector<char> keep(out.size(), 0);
+  std::vector<std::size_t> order(out.size());
+  for (std::size_t r = 0; r < 4; ++r) {
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end(), [&](std::size_t a, std::size_t b) {
+      const double sa = out[a].region_score[r], sb = out[b].region_score[r];
+      return sa != sb ? sa > sb : out[a].line_id < out[b].line_id;
+    });
+    for (std::size_t i = 0; i < n; ++i) keep[order[i]] = 1;
+  }
+  std::vector<Exemplar> kept;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (keep[i]) kept.push_back(std::move(out[i]));
+  out = std::move(kept);
+  std::sort(out.begin(), out.end(), [](const Exemplar& a, const Exemplar& b) {
     return a.score != b.score ? a.score > b.score : a.line_id < b.line_id;
   });
-  out.resize(n);
   std::unordered_map<std::int64_t, std::size_t> pos;
   for (auto& e : out) {
     const auto& l = *std::lower_bound(lines_.begin(), lines_.end(), e.line_id, [](const Line& a, std::int64_t id) { return a.id < id; });

@@ -1,7 +1,8 @@
 // Issue acceptance for AGRA + Sing-CoT on a synthetic corpus (24 songs, 3 held out): offline
-// subtitles of the test split against the annotated ground truth, per-region event F1 (IoU >= 0.3,
-// same meaning) for full AGRA, lyrics-only RAG and no retrieval, and pass@1/2/3; then the real
-// `think2sing index build` and `think2sing subtitles` commands.
+// subtitles against the annotated ground truth, per-region event F1 (IoU >= 0.3, same meaning) for
+// full AGRA, lyrics-only RAG and no retrieval, and pass@1/2/3 — with the corpus' own index and with
+// the default model's; the weights `index build` fits; then the real `think2sing index build`,
+// `index eval` and `think2sing subtitles` commands.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -13,7 +14,9 @@
 
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
-#include "think2sing/pipeline/evaluation-job.h"
+#include "think2sing/io/sqlite-db.h"
+#include "think2sing/model/model-bundle.h"
+#include "think2sing/reasoning/retrieval-ablation.h"
 #include "think2sing/reasoning/sing-cot.h"
 #include "think2sing/reasoning/subtitle-match.h"
 #include "test-support.h"
@@ -56,46 +59,75 @@ TEST_F(SingCotCorpus, RetrievalBeatsNoRetrievalOnHeldOutSongs) {
     train_lines += read_clip_record(root / "data" / "clips" / name / "record.json").lines.size();
   EXPECT_LE(index.size(), train_lines);
 
-  std::map<RetrievalMode, double> mean_f1;
-  std::string table = "| retrieval | eyebrows | eyes | mouth | neck | mean | pass@1 | pass@2 | pass@3 |\n"
-                      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (RetrievalMode mode : {RetrievalMode::kAgra, RetrievalMode::kLyrics, RetrievalMode::kNone}) {
-    std::array<EventCounts, 4> total{};
-    std::array<int, 4> passed_by{};  // [k] = songs passed within k rounds
-    for (const auto& name : test_clips) {
-      auto [in, truth] = clip(name, index);
-      auto backend = make_offline_reasoner();
-      SingCotOptions options;
-      options.retrieval = mode;
-      const auto r = run_sing_cot(in, &index, *backend, options);
-      ValidationRules rules;
-      rules.duration = in.duration;
-      EXPECT_TRUE(validate_subtitles(r.subtitles, rules).empty()) << name;
-      const auto c = match_events(r.subtitles, truth);
-      for (std::size_t k = 0; k < 4; ++k) total[k] += c[k];
-      for (int k = 1; k <= 3; ++k) passed_by[k] += r.passed_round > 0 && r.passed_round <= k;
-    }
-    double mean = 0.0;
-    std::string row = fmt::format("| {} |", retrieval_mode_name(mode));
-    for (const auto& c : total) {
-      mean += c.f1() / 4.0;
-      row += fmt::format(" {:.3f} |", c.f1());
-    }
-    const double n = static_cast<double>(test_clips.size());
-    table += row + fmt::format(" {:.3f} | {:.2f} % | {:.2f} % | {:.2f} % |\n", mean, 100.0 * passed_by[1] / n, 100.0 * passed_by[2] / n,
-                               100.0 * passed_by[3] / n);
-    mean_f1[mode] = mean;
+  AblationOptions options;
+  const auto rows = run_retrieval_ablation(root / "data", index, {RetrievalMode::kAgra, RetrievalMode::kLyrics, RetrievalMode::kNone}, options);
+  std::cout << "Offline Sing-CoT vs annotated subtitles, " << test_clips.size() << " held-out songs, the corpus' own index:\n"
+            << ablation_markdown(rows);
+  for (const auto& name : test_clips) {
+    auto [in, truth] = clip(name, index);
+    auto backend = make_offline_reasoner();
+    const auto r = run_sing_cot(in, &index, *backend, SingCotOptions{});
+    ValidationRules rules;
+    rules.duration = in.duration;
+    EXPECT_TRUE(validate_subtitles(r.subtitles, rules).empty()) << name;
   }
-  std::cout << "Offline Sing-CoT vs annotated subtitles, " << test_clips.size() << " held-out songs (event F1, IoU >= 0.3):\n"
-            << table;
-  // Retrieval must beat the emotion cues alone. The issue also asks for full AGRA above
-  // lyrics-only RAG; on held-out synthetic songs the two are within a few matched events of each
-  // other (see the printed table), so that ordering is reported, not asserted.
-  EXPECT_GT(mean_f1[RetrievalMode::kAgra], mean_f1[RetrievalMode::kNone]);
-  EXPECT_GT(mean_f1[RetrievalMode::kLyrics], mean_f1[RetrievalMode::kNone]);
-  std::cout << fmt::format("full AGRA {} lyrics-only RAG on the mean over regions ({:.3f} vs {:.3f})\n",
-                           mean_f1[RetrievalMode::kAgra] > mean_f1[RetrievalMode::kLyrics] ? "beats" : "does not beat",
-                           mean_f1[RetrievalMode::kAgra], mean_f1[RetrievalMode::kLyrics]);
+  // Retrieval must beat the emotion cues alone (AGRA against lyrics-only: the next test, on 24 songs).
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_GT(rows[0].mean_f1(), rows[2].mean_f1());
+  EXPECT_GT(rows[1].mean_f1(), rows[2].mean_f1());
+  EXPECT_EQ(rows[0].songs, static_cast<int>(test_clips.size()));
+}
+
+TEST_F(SingCotCorpus, IndexBuildFitsTheAgraWeightsByLeaveOneSongOut) {
+  AgraIndex index(root / "data" / "agra.sqlite");
+  ASSERT_TRUE(index.tuned());
+  EXPECT_NE(index.weights(), AgraWeights{});
+  // The fit's own evidence, stored with the weights: cross-validated F1 on the training split.
+  Database db(root / "data" / "agra.sqlite", false);
+  auto st = db.prepare("SELECT value FROM agra_meta WHERE key = 'weights_report'");
+  ASSERT_TRUE(st.step());
+  const auto report = nlohmann::json::parse(st.column_text(0));
+  std::cout << "leave-one-song-out F1: fitted " << report["f1_fitted"]["mean"] << ", untuned " << report["f1_default_weights"]["mean"]
+            << ", lyrics-only " << report["f1_lyrics_only"]["mean"] << "\n";
+  EXPECT_GT(report["f1_fitted"]["mean"].get<double>(), report["f1_default_weights"]["mean"].get<double>());
+  EXPECT_GT(report["f1_fitted"]["mean"].get<double>(), report["f1_lyrics_only"]["mean"].get<double>());
+  EXPECT_EQ(report["clips"].get<std::size_t>(), dataset_clips(root / "data", "train").size());
+  // The protocol is reproducible: refitting gives the same weights.
+  const WeightFit again = fit_agra_weights(root / "data", index, SingCotOptions{});
+  EXPECT_EQ(again.best, index.weights());
+}
+
+// The issue's acceptance ordering, on the configuration `subtitles` and `animate` use: the default
+// model's shipped index (54 training songs of its own corpus, weights fitted there) queried by the
+// 24 songs of this corpus, which that model never saw. Three test songs of a 24-song corpus (the
+// test above) are too few to order two retrieval modes that differ by a few matched events.
+TEST_F(SingCotCorpus, AgraBeatsLyricsOnlyRagOnTwentyFourUnseenSongs) {
+  const auto model = find_default_model();
+  ASSERT_TRUE(model.has_value());
+  AgraIndex index(model->index);
+  ASSERT_TRUE(index.tuned());
+  AblationOptions options;
+  options.split = "all";
+  const auto rows = run_retrieval_ablation(root / "data", index, {RetrievalMode::kAgra, RetrievalMode::kLyrics, RetrievalMode::kNone}, options);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].songs, 24);
+  std::cout << "Offline Sing-CoT vs annotated subtitles, 24 unseen songs, the default model's index:\n" << ablation_markdown(rows);
+  EXPECT_GT(rows[0].mean_f1(), rows[1].mean_f1());  // full AGRA + Sing-CoT > lyrics-only RAG
+  EXPECT_GT(rows[1].mean_f1(), rows[2].mean_f1());  // > no retrieval
+}
+
+TEST_F(SingCotCorpus, IndexEvalCommandPrintsTheAblationTable) {
+  const fs::path out = test::scratch_dir("index-eval-command");
+  auto r = test::run_think2sing("index eval " + (root / "data").string() + " -o " + (out / "ablation.md").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string md = test::read_file(out / "ablation.md");
+  EXPECT_NE(md.find("| retrieval | eyebrows | eyes | mouth | neck | mean | pass@1 | pass@2 | pass@3 |"), std::string::npos) << md;
+  for (const char* row : {"| agra |", "| lyrics |", "| none |"}) EXPECT_NE(md.find(row), std::string::npos) << md;
+  EXPECT_NE(md.find("fitted by `index tune`"), std::string::npos) << md;
+  r = test::run_think2sing("index eval " + (root / "data").string() + " --split nosuch");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no clip in split 'nosuch'"), std::string::npos) << r.output;
 }
 
 TEST_F(SingCotCorpus, SubtitlesCommandWritesValidSubtitlesAndATrace) {

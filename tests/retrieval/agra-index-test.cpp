@@ -91,7 +91,7 @@ TEST(AgraIndex, ScoreCombinesBm25LevelsAndEmotion) {
   EXPECT_EQ(agra[2].level_agreement, 3);
   EXPECT_DOUBLE_EQ(agra[2].bm25, 0.0);
   // Heavier acoustic weights put the acoustic match C above the lyric match B.
-  auto acoustic = index.query(q, RetrievalMode::kAgra, 5, AgraWeights{1.0, 0.5});
+  auto acoustic = index.query(q, RetrievalMode::kAgra, 5, AgraWeights::uniform(1.0, 0.5));
   EXPECT_EQ(acoustic[1].clip, "clip-2");
   EXPECT_NEAR(acoustic[1].score, 1.5, 1e-9);
   // Without the emotion: A = 1.5, B = 1, C = 0.5.
@@ -106,6 +106,56 @@ TEST(AgraIndex, ScoreCombinesBm25LevelsAndEmotion) {
   EXPECT_EQ(lyrics[1].clip, "clip-1");
   EXPECT_TRUE(index.query(q, RetrievalMode::kNone, 5).empty());
   EXPECT_EQ(index.query(q, RetrievalMode::kAgra, 2).size(), 2u);
+}
+
+TEST(AgraIndex, EachRegionRanksWithItsOwnWeights) {
+  const fs::path dir = make_dataset();
+  build_agra_index(dir);
+  AgraIndex index(dir);
+  EXPECT_FALSE(index.tuned());
+  EXPECT_EQ(index.weights(), AgraWeights{});
+  AgraQuery q{0.0, 2.0, "fire burns tonight", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kSad};
+  // Eyebrows weigh pitch heavily, the mouth only the lyric: per region, A (lyric + levels) is
+  // first; second is C (levels, no lyric) for the eyebrows but B (lyric, sad) for the mouth.
+  AgraWeights w = AgraWeights::uniform(0.0, 0.0);
+  w.regions[0].pitch = 2.0;
+  auto r = index.query(q, RetrievalMode::kAgra, 2, w);
+  ASSERT_EQ(r.size(), 3u);  // the union of each region's top 2
+  auto region_order = [&](std::size_t region) {
+    std::vector<std::string> clips;
+    for (const auto& e : r) clips.push_back(e.clip);
+    std::stable_sort(clips.begin(), clips.end(), [&](const std::string& a, const std::string& b) {
+      auto score = [&](const std::string& c) { return std::find_if(r.begin(), r.end(), [&](auto& e) { return e.clip == c; })->region_score[region]; };
+      return score(a) > score(b);
+    });
+    return clips;
+  };
+  EXPECT_EQ(region_order(0), (std::vector<std::string>{"clip-0", "clip-2", "clip-1"}));
+  EXPECT_EQ(region_order(2)[1], "clip-1");
+  EXPECT_NEAR(r[0].region_score[0], 3.0, 1e-9);
+  EXPECT_NEAR(r[0].region_score[2], 1.0, 1e-9);
+  EXPECT_NEAR(r[0].score, (3.0 + 1.0 + 1.0 + 1.0) / 4.0, 1e-9);
+
+  // Duration similarity: 1 for equal lengths, 0 at a factor of 2.
+  w = AgraWeights::uniform(0.0, 0.0);
+  for (auto& rw : w.regions) rw.duration = 1.0;
+  auto same = index.query({0.0, 2.0, "quiet", std::nullopt, std::nullopt, std::nullopt, std::nullopt}, RetrievalMode::kAgra, 3, w);
+  for (const auto& e : same) EXPECT_NEAR(e.duration_similarity, 1.0, 1e-9);
+  auto twice = index.query({0.0, 4.0, "quiet", std::nullopt, std::nullopt, std::nullopt, std::nullopt}, RetrievalMode::kAgra, 3, w);
+  for (const auto& e : twice) EXPECT_NEAR(e.duration_similarity, 0.0, 1e-9);
+
+  // Leaving a song out removes its lines from every mode.
+  q.exclude_song = "song-0";
+  for (RetrievalMode mode : {RetrievalMode::kAgra, RetrievalMode::kLyrics})
+    for (const auto& e : index.query(q, mode, 5)) EXPECT_NE(e.clip, "clip-0");
+
+  // Fitted weights are stored in the index and used by default.
+  w.regions[3].emotion = 0.75;
+  store_agra_weights(dir / "agra.sqlite", w, {{"note", "test"}});
+  AgraIndex reopened(dir);
+  EXPECT_TRUE(reopened.tuned());
+  EXPECT_EQ(reopened.weights(), w);
+  EXPECT_THROW(store_agra_weights(test::scratch_dir("agra-none") / "agra.sqlite", w, {}), UserError);
 }
 
 TEST(AgraIndex, ExemplarsAreTimeWarpedOntoTheQueryLine) {

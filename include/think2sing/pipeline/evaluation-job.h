@@ -22,7 +22,7 @@
 #include "think2sing/core/progress.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/eval/metric-set.h"
-#include "think2sing/reasoning/sing-cot.h"
+#include "think2sing/reasoning/retrieval-ablation.h"  // clip_query
 
 namespace t2s {
 
@@ -43,10 +43,6 @@ struct EvaluationRow {
 
 // Runs every row over the split and writes the report files atomically. Progress: clips.
 std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& request, const Progress& progress = {});
-
-// A dataset clip's lines as Sing-CoT's query: the dataset build's measured lines, their levels
-// discretised with `thresholds` (an index's global ones: as for an unseen singer).
-SingCotInput clip_query(const ClipRecord& record, const DescriptorThresholds& thresholds);
 
 // The paper's column layout: | method | LVE | FVE | Freeze | FID_fm | FID_dfm | SND | FDD | BA | params | ...
 std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::string& title);

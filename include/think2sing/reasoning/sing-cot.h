@@ -88,7 +88,8 @@ class BackendUnavailable : public UserError {
 struct SingCotOptions {
   RetrievalMode retrieval = RetrievalMode::kAgra;
   int top_k = 5;
-  AgraWeights weights;
+  std::optional<AgraWeights> weights;  // nullopt = the index's own (tuned) weights
+  std::string exclude_song;            // cross-validation: never retrieve lines of this song
   int rounds = 3;
   double pass_score = 0.8;  // step 4: score = 1 - 0.25 * errors - 0.05 * warnings, and no errors
   ValidationRules rules;    // duration is set from the input

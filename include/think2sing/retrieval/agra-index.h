@@ -15,6 +15,7 @@
 // (bm25 here is SQLite's -bm25(), larger = better.) Ties go to the lower line id.
 //
 // Not thread-safe per object (one SQLite connection); open one AgraIndex per thread.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -22,6 +23,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "think2sing/audio/acoustic-descriptors.h"
 #include "think2sing/lyrics/emotion.h"
@@ -60,12 +63,26 @@ struct AgraQuery {
   std::string text;
   std::optional<Level> volume, pitch, rate;
   std::optional<Emotion> emotion;  // from Sing-CoT step 1; nullopt = unknown
+  std::string exclude_song;        // cross-validation: lines of this song are not candidates ("" = none)
 };
 
-// The acoustic and emotion terms of the agra score, relative to the normalised BM25 in [0, 1].
+// The acoustic, emotion and duration terms of the agra score of one region, relative to the
+// normalised BM25 in [0, 1]. The defaults are the untuned score (w_level = 0.5 split evenly over the
+// three levels, w_emotion = 0.25, no duration term); `think2sing index tune` fits them per region.
+struct AgraRegionWeights {
+  double volume = 0.5 / 3, pitch = 0.5 / 3, rate = 0.5 / 3;  // per agreeing level
+  double emotion = 0.25;                                      // emotion(q) = emotion(c)
+  double duration = 0.0;                                      // x max(0, 1 - |ln(d_q / d_c)| / ln 2)
+  bool operator==(const AgraRegionWeights&) const = default;
+};
+
 struct AgraWeights {
-  double level = 0.5;
-  double emotion = 0.25;
+  std::array<AgraRegionWeights, 4> regions{};  // kAllRegions order
+  bool operator==(const AgraWeights&) const = default;
+  // Every region: w_level / 3 per agreeing level, w_emotion, no duration term.
+  static AgraWeights uniform(double level, double emotion);
+  nlohmann::json to_json() const;
+  static AgraWeights from_json(const nlohmann::json& j);  // throws nlohmann::json::exception
 };
 
 struct Exemplar {
@@ -78,7 +95,9 @@ struct Exemplar {
   double bm25 = 0.0;         // normalised to [0, 1] over the candidates of this query
   int level_agreement = 0;   // 0..3
   bool emotion_match = false;
-  double score = 0.0;
+  double duration_similarity = 0.0;  // max(0, 1 - |ln(d_q / d_c)| / ln 2)
+  std::array<double, 4> region_score{};  // S per region (kAllRegions order); lyrics mode: bm25'
+  double score = 0.0;                    // mean of region_score: the list's order
   std::vector<RelativeEvent> relative;  // as stored
   std::vector<MotionSubtitle> events;   // re-timed onto the query line
 };
@@ -92,17 +111,22 @@ class AgraIndex {
   AgraIndex(const AgraIndex&) = delete;
   AgraIndex& operator=(const AgraIndex&) = delete;
 
-  // The top `k` exemplars for `query`, best first.
-  std::vector<Exemplar> query(const AgraQuery& query, RetrievalMode mode, int k, const AgraWeights& weights = {}) const;
+  // The exemplars for `query`, best first by the mean region score: the union of the top `k` of
+  // every region (so between k and 4k), scored with `weights` (default: the index's own).
+  std::vector<Exemplar> query(const AgraQuery& query, RetrievalMode mode, int k) const { return this->query(query, mode, k, weights_); }
+  std::vector<Exemplar> query(const AgraQuery& query, RetrievalMode mode, int k, const AgraWeights& weights) const;
 
   const DescriptorThresholds& thresholds() const { return thresholds_; }
+  // The agra weights stored in the index by `think2sing index tune` (AgraWeights{} when never tuned).
+  const AgraWeights& weights() const { return weights_; }
+  bool tuned() const { return tuned_; }
   std::size_t size() const { return lines_.size(); }
   const std::filesystem::path& path() const { return path_; }
 
  private:
   struct Line {
     std::int64_t id = 0;
-    std::string clip, text;
+    std::string clip, song, text;
     std::optional<Emotion> emotion;
     std::optional<Level> volume, pitch, rate;
     double duration = 0.0;
@@ -112,7 +136,13 @@ class AgraIndex {
   std::unique_ptr<Database> db_;
   std::vector<Line> lines_;  // sorted by id
   DescriptorThresholds thresholds_;
+  AgraWeights weights_;
+  bool tuned_ = false;
 };
+
+// Stores `weights` (and `report`, the tuning's evidence) in the index file at `path`, replacing
+// earlier ones. Throws InputError when the file is not an AGRA index.
+void store_agra_weights(const std::filesystem::path& path, const AgraWeights& weights, const nlohmann::json& report);
 
 // FTS5 MATCH expression for a lyric: its lowercase word tokens, quoted, joined with OR
 // ("" when the text has no word).
