@@ -7,12 +7,13 @@
 // its region subtitles relative to the line start, an FTS5 table over the lyrics and the dataset's
 // global acoustic thresholds (for discretising an unseen song).
 //
-// Score of a candidate line c for a query q (documented in docs/FORMATS.md):
-//   agra:   S = bm25(q, c) / max_c' bm25(q, c') + w_level * (1/3) * #{d in volume,pitch,rate : level_d(q) = level_d(c)}
-//               + w_emotion * [emotion(q) known and = emotion(c)]          (AgraWeights, defaults below)
-//   lyrics: S = normalised bm25 only (lines without a shared word are not candidates)
+// Score of a candidate line c for a query q, per region r (documented in docs/FORMATS.md):
+//   agra:   S_r = bm25(q, c) / max_c' bm25(q, c') + sum over d in volume, pitch, rate of w_r,d [level_d(q) = level_d(c)]
+//                 + w_r,emotion [emotion(q) known and = emotion(c)] + w_r,duration * max(0, 1 - |ln(d_q / d_c)| / ln 2)
+//   lyrics: S_r = normalised bm25 only (lines without a shared word are not candidates)
 //   none:   no exemplars
-// (bm25 here is SQLite's -bm25(), larger = better.) Ties go to the lower line id.
+// (bm25 here is SQLite's -bm25(), larger = better.) Ties go to the lower line id. The weights are
+// AgraWeights{} (untuned) or those `think2sing index tune` fitted and stored in the index.
 //
 // Not thread-safe per object (one SQLite connection); open one AgraIndex per thread.
 #include <array>
