@@ -36,7 +36,7 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavuti
 # Sources that need libtorch live in folders listed in T2S_TORCH_STAGES and are
 # built into a separate library so that the rest compiles fast.
 set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval retrieval reasoning export)
-set(T2S_TORCH_STAGES runtime model train pipeline)
+set(T2S_TORCH_STAGES runtime model train pipeline server)
 # Development aid: leave stages out of a build (e.g. one being rewritten): -DT2S_EXCLUDE_STAGES=audio
 set(T2S_EXCLUDE_STAGES "" CACHE STRING "Stages (src/ and tests/ folders) to leave out of this build")
 list(REMOVE_ITEM T2S_STAGES ${T2S_EXCLUDE_STAGES})
@@ -71,6 +71,28 @@ add_library(think2sing_cli STATIC ${T2S_CLI_SOURCES})
 target_link_libraries(think2sing_cli PUBLIC think2sing_torch CLI11::CLI11)
 add_executable(think2sing ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
 target_link_libraries(think2sing PRIVATE think2sing_cli)
+
+# ---- the studio page (web/, three.js + Vite from npm) -> <build>/web, served by `think2sing serve` ----
+# Built when Node.js and npm are present; without them the server runs with its JSON API only.
+find_program(T2S_NPM npm)
+find_program(T2S_NODE node)
+if(T2S_NPM AND T2S_NODE)
+  file(GLOB_RECURSE T2S_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/src/*)
+  set(T2S_WEB_STAMP ${CMAKE_BINARY_DIR}/web/index.html)
+  # A failed npm step (e.g. offline without node_modules) is a warning, not a failed build.
+  add_custom_command(OUTPUT ${T2S_WEB_STAMP}
+    COMMAND sh -c "{ [ -f node_modules/.package-lock.json ] || \"$0\" ci --no-audit --no-fund --loglevel=error; } && \"$1\" node_modules/vite/bin/vite.js build --logLevel warn --emptyOutDir --outDir \"$2\" || echo 'warning: the studio page (web/) was not built: run scripts/setup.sh' >&2"
+            ${T2S_NPM} ${T2S_NODE} ${CMAKE_BINARY_DIR}/web
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/web
+    DEPENDS ${CMAKE_SOURCE_DIR}/web/index.html ${CMAKE_SOURCE_DIR}/web/vite.config.js
+            ${CMAKE_SOURCE_DIR}/web/package-lock.json ${T2S_WEB_SOURCES}
+    COMMENT "Building the studio page (web/ -> ${CMAKE_BINARY_DIR}/web)"
+    VERBATIM)
+  add_custom_target(web ALL DEPENDS ${T2S_WEB_STAMP})
+  add_dependencies(think2sing web)
+else()
+  message(STATUS "node/npm not found: the studio page (web/) is not built; `think2sing serve` offers the JSON API only")
+endif()
 
 if(THINK2SING_TESTS)
   enable_testing()

@@ -89,10 +89,11 @@ if [ -e "$openblas" ]; then
   fi
 fi
 
-# npm packages of the browser-side checks (glTF-Validator, three.js, playwright-core), pinned by
-# package-lock.json; `npm ci` only when the lock changed since the last install.
+# npm packages of the browser-side checks (glTF-Validator, three.js, playwright-core) and of the
+# studio page (web/: three.js, Vite), pinned by package-lock.json; `npm ci` only when the lock
+# changed since the last install.
 root="$(cd "$(dirname "$0")/.." && pwd)"
-for js in "$root/tests/export/js"; do
+for js in "$root/tests/export/js" "$root/web"; do
   if [ ! -f "$js/node_modules/.package-lock.json" ] || ! cmp -s "$js/package-lock.json" "$js/node_modules/.t2s-installed-lock"; then
     echo "setup: npm ci in ${js#"$root"/}" >&2
     npm ci --prefix "$js" --no-audit --no-fund --loglevel=error

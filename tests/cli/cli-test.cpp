@@ -83,9 +83,10 @@ TEST(Cli, UserErrorsPrintOneErrorLineAndExit2) {
     EXPECT_EQ(r.signal, 0);
     EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << r.output;
   };
-  auto r = test::run_think2sing("serve --workspace " + (dir / "ws").string());
+  // serving beyond loopback without a token is refused before anything is written
+  auto r = test::run_think2sing("serve --host 0.0.0.0 --workspace " + (dir / "ws").string());
   one_error_line(r);
-  EXPECT_NE(r.output.find("not built yet"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--token"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "ws"));
   one_error_line(test::run_think2sing("no-such-command"));
