@@ -7,7 +7,7 @@ BIN      := $(BUILD)/bin/think2sing
 DEMO_OUT ?= demo-out
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: setup configure build test demo model clean
+.PHONY: setup configure build test demo model results clean
 
 setup:
 	bash scripts/setup.sh
@@ -31,6 +31,10 @@ demo: build
 # Retrains the embedded default model (models/think2sing-small.*) from scratch; see docs/MODEL.md.
 model: build
 	bash scripts/make-model.sh $(BIN) $(BUILD)/model-work
+
+# Regenerates docs/RESULTS.md: the paper's tables for the default model on its held-out split.
+results: build
+	bash scripts/make-results.sh $(BIN) $(BUILD)/model-work docs/RESULTS.md
 
 clean:
 	rm -rf $(BUILD)

@@ -16,13 +16,13 @@ struct EvalOptions {
   std::string split = "test";
   std::string output;
   std::uint64_t seed = 0;
+  LlmOptions llm;
 };
 
 void run_eval(const EvalOptions& o) {
-  if (o.baselines != "none")
-    throw UserError("--baselines " + o.baselines +
-                    ": the regression baseline is not built yet (issue 9); compare trained variants with --compare NAME=CKPT");
   EvaluationRequest r;
+  r.baselines = o.baselines == "all";
+  r.llm = llm_config(o.llm);
   r.data_dir = o.data;
   r.split = o.split;
   r.model = o.model;
@@ -48,9 +48,13 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("data", o->data, "Dataset directory")->required()->check(CLI::ExistingDirectory);
   add_model_option(cmd, &o->model);
   cmd->add_option("--compare", o->compare, "Also evaluate these checkpoints (NAME=CHECKPOINT, repeatable) with GT subtitles");
-  cmd->add_option("--baselines", o->baselines, "Baselines to evaluate too: none (mean GT is always a row)");
+  cmd->add_option("--baselines", o->baselines,
+                  "Baselines to evaluate too: all = the model's NAME-regression/-direct-flame/-lyrics-sub.t2s beside it "
+                  "(each trained on the same split); none (mean GT is always a row)")
+      ->check(CLI::IsMember({"none", "all"}));
   cmd->add_option("--split", o->split, "Dataset split")->check(CLI::IsMember({"train", "test"}));
   add_seed_option(cmd, &o->seed);
+  add_llm_options(cmd, &o->llm);
   add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md, index.html)");
   registry.add(cmd, [o] { run_eval(*o); });
 }

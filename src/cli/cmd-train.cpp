@@ -51,7 +51,7 @@ void add_train_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("data", o->data, "Dataset directory")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--preset", t.preset, "Model size: small (<= 8 M parameters, CPU) or paper (~22 M)")
       ->check(CLI::IsMember({"small", "paper"}));
-  cmd->add_option("--variant", t.variant, "Ablation variant")->check(CLI::IsMember({"full", "direct-flame", "lyrics-sub", "no-sub"}));
+  cmd->add_option("--variant", t.variant, "Ablation variant")->check(CLI::IsMember({"full", "direct-flame", "lyrics-sub", "no-sub", "regression"}));
   cmd->add_option("--train-steps", t.steps, "Optimiser steps")->check(CLI::Range(1, 100000000));
   cmd->add_option("--batch-size", t.batch_size, "Windows per step and worker (paper: 64)")->check(CLI::Range(1, 4096));
   cmd->add_option("--lr", t.lr, "Adam learning rate (paper: 4e-4)")->check(CLI::Range(1e-7, 1.0));

@@ -31,6 +31,10 @@ ModelBundle with_siblings(fs::path model) {
   };
   b.index = sibling(".agra.sqlite");
   b.thresholds = sibling(".thresholds.json");
+  for (const std::string& variant : kBaselineVariants) {
+    const fs::path p = b.model.parent_path() / (b.model.stem().string() + "-" + variant + ".t2s");
+    if (fs::is_regular_file(p)) b.baselines.emplace_back(variant, p);
+  }
   return b;
 }
 }  // namespace

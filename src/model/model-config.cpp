@@ -10,14 +10,15 @@ std::string variant_name(ModelVariant v) {
     case ModelVariant::kDirectFlame: return "direct-flame";
     case ModelVariant::kLyricsSub: return "lyrics-sub";
     case ModelVariant::kNoSub: return "no-sub";
+    case ModelVariant::kRegression: return "regression";
   }
   return "full";
 }
 
 ModelVariant parse_variant(const std::string& name) {
-  for (ModelVariant v : {ModelVariant::kFull, ModelVariant::kDirectFlame, ModelVariant::kLyricsSub, ModelVariant::kNoSub})
+  for (ModelVariant v : {ModelVariant::kFull, ModelVariant::kDirectFlame, ModelVariant::kLyricsSub, ModelVariant::kNoSub, ModelVariant::kRegression})
     if (variant_name(v) == name) return v;
-  throw UserError("unknown model variant '" + name + "' (full, direct-flame, lyrics-sub, no-sub)");
+  throw UserError("unknown model variant '" + name + "' (full, direct-flame, lyrics-sub, no-sub, regression)");
 }
 
 int ModelConfig::x_dim() const { return uses_intensity() ? kNeckDims + kIntensityDims : kNeckDims + num_expressions + 3; }

@@ -312,6 +312,8 @@ torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule,
     both.keep = torch::cat({keep, torch::zeros({B}, keep.options())}, 0);
   }
   const auto subtitles = net->subtitle_context(cfg ? both : cond);  // once for all steps
+  if (!net->config().uses_diffusion())  // the regression baseline: one pass from a zero input at t = 0
+    return net->denoise(audio_feat, torch::zeros_like(noise), torch::zeros({B}, noise.options().dtype(torch::kLong)), subtitles);
   const int64_t K = known.defined() ? known.size(1) : 0;
   auto noise_k = K > 0 ? noise.narrow(1, 0, K) : torch::Tensor();
   // Soft replacement: frame i of the known span is held with weight m_i = (1 + cos(pi (i + 1) / (K + 1))) / 2,

@@ -9,11 +9,13 @@
 #include "think2sing/motion/motion-file.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
+#include "think2sing/core/log.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
 #include "think2sing/head/head-model.h"
 #include "think2sing/model/generator.h"
 #include "think2sing/model/model-bundle.h"
+#include "think2sing/reasoning/llm-reasoner.h"
 #include "think2sing/reasoning/sing-cot.h"
 #include "think2sing/report/svg-chart.h"
 #include "think2sing/retrieval/agra-index.h"
@@ -110,6 +112,28 @@ std::string fmt_opt(const std::optional<double>& v, const char* f = "{:.4f}") {
 }
 }  // namespace
 
+namespace {
+
+std::string baseline_row_name(const std::string& variant) {
+  return variant == "regression" ? "regression baseline (FaceFormer-style)" : "Think2Sing " + variant;
+}
+
+// How a checkpoint is conditioned in the table (as it was trained).
+std::string conditioning_name(const ModelConfig& c) {
+  if (!c.uses_subtitles()) return "";
+  return c.variant == ModelVariant::kLyricsSub ? ", lyric lines" : ", GT subtitles";
+}
+
+// lyrics-sub's conditioning (train/training-data.cpp): every region's subtitle is the lyric line.
+std::vector<MotionSubtitle> lyrics_as_subtitles(const ClipRecord& rec) {
+  std::vector<MotionSubtitle> out;
+  for (const LineRecord& line : rec.lines)
+    for (Region r : kAllRegions) out.push_back({line.start, line.end, r, line.text, 0});
+  return out;
+}
+
+}  // namespace
+
 std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::string& title) {
   std::string md = "# " + title + "\n\n";
   md += "| method | LVE (mm) ↓ | FVE (mm) ↓ | Freeze (%) ↓ | FID_fm ↓ | FID_Δfm ↓ | SND ↓ | FDD (10⁻²) ↓ | BA ↑ | "
@@ -140,6 +164,20 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   if (bundle.index.empty()) throw UserError("eval: the model '" + bundle.model.string() + "' has no AGRA index beside it");
   const AgraIndex index(bundle.index);
   std::vector<std::pair<std::string, Generator>> extras;
+  nlohmann::json missing = nlohmann::json::array();
+  if (q.baselines) {
+    for (const std::string& variant : kBaselineVariants) {
+      auto it = std::find_if(bundle.baselines.begin(), bundle.baselines.end(), [&](const auto& b) { return b.first == variant; });
+      if (it != bundle.baselines.end()) {
+        extras.emplace_back(baseline_row_name(variant), Generator::load(it->second));
+      } else {
+        missing.push_back(variant);
+        log_warn("eval: no '{}' baseline beside the model (train one on the same split with `think2sing train DATA --variant {} "
+                 "--release {}-{}.t2s`)",
+                 variant, variant, (bundle.model.parent_path() / bundle.model.stem()).string(), variant);
+      }
+    }
+  }
   for (const auto& [name, path] : q.extra_models) extras.emplace_back(name, Generator::load(path));
   const auto head = load_head_model(generator.head_model());
   const std::vector<std::string> clips = dataset_clips(q.data_dir, q.split);
@@ -153,7 +191,15 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   add_row("mean GT (static)", 0);
   add_row("Think2Sing, GT subtitles", generator.parameters());
   add_row("Think2Sing, Sing-CoT subtitles (offline)", generator.parameters());
-  for (const auto& [name, g] : extras) add_row(name + ", GT subtitles", g.parameters());
+  std::unique_ptr<LlmClient> llm_client;
+  std::unique_ptr<SingCotBackend> llm_backend;
+  int llm_fallbacks = 0;
+  if (q.llm) {
+    llm_client = std::make_unique<LlmClient>(*q.llm);
+    llm_backend = make_llm_reasoner(*llm_client);
+    add_row("Think2Sing, Sing-CoT subtitles (LLM " + q.llm->model + ")", generator.parameters());
+  }
+  for (const auto& [name, g] : extras) add_row(name + conditioning_name(g.config()), g.parameters());
   MotionFeatureMoments gt_moments(E);
 
   GenerateOptions g;
@@ -182,7 +228,17 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     generated.push_back({mean_gt_sequence(gt), nullptr});
     generated.push_back({generator.generate(features, rec.subtitles, g), &rec.subtitles});
     generated.push_back({generator.generate(features, reasoned.subtitles, g), &reasoned.subtitles});
-    for (const auto& [name, e] : extras) generated.push_back({e.generate(features, rec.subtitles, g), &rec.subtitles});
+    SingCotResult llm_reasoned;
+    if (llm_backend) {
+      llm_reasoned = run_sing_cot(clip_query(rec, index.thresholds()), &index, *llm_backend, cot);
+      llm_fallbacks += llm_reasoned.backend != llm_backend->name();
+      generated.push_back({generator.generate(features, llm_reasoned.subtitles, g), &llm_reasoned.subtitles});
+    }
+    const std::vector<MotionSubtitle> lyric_subtitles = lyrics_as_subtitles(rec);
+    for (const auto& [name, e] : extras) {
+      const auto& conditioning = e.config().variant == ModelVariant::kLyricsSub ? lyric_subtitles : rec.subtitles;
+      generated.push_back({e.generate(features, conditioning, g), &rec.subtitles});
+    }
     if (c == 0) first = {clips[c], gt, generated[1].first, features, rec.subtitles, rec.beats};
     for (std::size_t r = 0; r < rows.size(); ++r) {
       EvaluationInputs inputs;
@@ -199,7 +255,9 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
 
   std::vector<EvaluationRow> out;
   nlohmann::json report = {{"data", q.data_dir.string()}, {"split", q.split}, {"clips", clips},
-                           {"model", bundle.model.string()}, {"seed", q.seed}, {"rows", nlohmann::json::array()}};
+                           {"model", bundle.model.string()}, {"seed", q.seed}, {"rows", nlohmann::json::array()},
+                           {"missing_baselines", missing}};
+  if (q.llm) report["llm"] = {{"url", q.llm->url}, {"model", q.llm->model}, {"offline_fallbacks", llm_fallbacks}};
   for (auto& r : rows) {
     EvaluationRow row{r.name, r.parameters, summarize(r.pairs, motion_fid(gt_moments, *r.generated))};
     if (!out.empty()) {  // the references were computed with the first row

@@ -358,9 +358,14 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   torch::manual_seed(step_seed(opt.seed, -2));
   auto eval_t = torch::randint(0, config.diffusion_steps, {NE}, torch::kLong).to(device);
   auto eval_noise = torch::randn(eval.x0.sizes()).to(device);
+  if (!config.uses_diffusion()) eval_t.zero_();
+  // The denoiser's motion input: x_t of the forward process, or zeros for the regression baseline.
+  auto model_input = [&](const torch::Tensor& x0, const torch::Tensor& t, const torch::Tensor& noise) {
+    return config.uses_diffusion() ? schedule.q_sample(x0, t, noise) : torch::zeros_like(x0);
+  };
   auto heldout = [&]() {
     torch::NoGradGuard g;
-    auto x0 = net->denoiser->forward(schedule.q_sample(eval.x0, eval_t, eval_noise), eval_t, eval_cond);
+    auto x0 = net->denoiser->forward(model_input(eval.x0, eval_t, eval_noise), eval_t, eval_cond);
     return torch::mse_loss(x0, eval.x0).item<double>();
   };
   auto save = [&](int step) {
@@ -394,7 +399,8 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     auto noise = mine(torch::randn({G, b.x0.size(1), b.x0.size(2)})).to(device);
     cond = model::to_device(cond, device);
     b.to(device);
-    auto x0_hat = net->denoiser->forward(schedule.q_sample(b.x0, t, noise), t, cond);  // [B, L, X]
+    if (!config.uses_diffusion()) t.zero_();
+    auto x0_hat = net->denoiser->forward(model_input(b.x0, t, noise), t, cond);  // [B, L, X]
     auto terms = motion_terms(x0_hat, b.x0);
     std::array<torch::Tensor, 3> i2m_terms;
     const bool adapt = step % opt.log_every == 0;

@@ -55,7 +55,7 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
       ClipRecord rec = read_clip_record(dir / "record.json");
       for (const LineRecord& line : rec.lines)
         for (Region r : kAllRegions) c.subtitles.push_back({line.start, line.end, r, line.text, 0});
-    } else if (variant != ModelVariant::kNoSub) {
+    } else if (variant != ModelVariant::kNoSub && variant != ModelVariant::kRegression) {
       c.subtitles = load_motion_subtitles(dir / "subtitles.srt");
     }
     if (!out.empty() && out.front().num_expressions != c.num_expressions)

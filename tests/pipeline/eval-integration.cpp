@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "think2sing/model/model-bundle.h"
 #include "test-support.h"
 
 namespace t2s {
@@ -36,9 +37,59 @@ TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {
   EXPECT_NE(html.find("<svg"), std::string::npos);
   for (const char* region : {"eyebrows", "eyes", "mouth", "neck"}) EXPECT_NE(html.find(region), std::string::npos) << region;
 
-  r = test::run_think2sing("eval '" + (root / "data").string() + "' --baselines all -o '" + (out / "x").string() + "'");
+}
+
+// --baselines all: a row for every baseline beside the model (NAME-<variant>.t2s), each conditioned
+// as it was trained; the missing ones are listed in metrics.json and named in a warning.
+TEST(EvalCommand, BaselinesAllAddsTheBundlesBaselines) {
+  std::string error;
+  const fs::path root = test::shared_test_data(
+      "eval-corpus", {"synth --songs 3 --seed 41 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  const auto bundle = find_default_model();
+  ASSERT_TRUE(bundle.has_value());
+  const fs::path out = test::scratch_dir("eval-baselines");
+  auto r = test::run_think2sing("eval '" + (root / "data").string() + "' --split train --baselines all -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = nlohmann::json::parse(test::read_file(out / "metrics.json"));
+  const auto& rows = report.at("rows");
+  ASSERT_EQ(rows.size(), 3u + bundle->baselines.size()) << report.dump(2);
+  EXPECT_EQ(report.at("missing_baselines").size() + bundle->baselines.size(), kBaselineVariants.size());
+  for (const auto& missing : report.at("missing_baselines"))
+    EXPECT_NE(r.output.find("no '" + missing.get<std::string>() + "' baseline"), std::string::npos) << r.output;
+  for (std::size_t i = 0; i < bundle->baselines.size(); ++i) {
+    const auto& row = rows[3 + i];
+    const auto& variant = bundle->baselines[i].first;
+    EXPECT_NE(row.at("name").get<std::string>().find(variant), std::string::npos) << row.at("name");
+    EXPECT_GT(row.at("parameters").get<std::int64_t>(), 0);
+    // a trained baseline moves: below the static pose's freeze rate, a finite positive LVE
+    EXPECT_GT(row.at("metrics").at("lve_mm").get<double>(), 0.0);
+    EXPECT_LT(row.at("metrics").at("freeze_rate_percent").get<double>(), 100.0) << row.dump(2);
+  }
+  r = test::run_think2sing("eval '" + (root / "data").string() + "' --baselines some -o '" + (out / "x").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("not built yet"), std::string::npos) << r.output;
+}
+
+// --llm-url adds the LLM-reasoned row; an unreachable endpoint is retried, then each song falls
+// back to the offline reasoner, and metrics.json says how many did.
+TEST(EvalCommand, LlmRowFallsBackOfflineWhenTheEndpointIsDown) {
+  std::string error;
+  const fs::path root = test::shared_test_data(
+      "eval-corpus", {"synth --songs 3 --seed 41 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  const fs::path out = test::scratch_dir("eval-llm");
+  auto r = test::run_command("THINK2SING_LLM_CACHE='" + (out / "cache.sqlite").string() + "' " + T2S_BINARY + " eval '" +
+                             (root / "data").string() + "' --split train --llm-url http://127.0.0.1:9/v1 --llm-model m "
+                             "--llm-timeout 2 -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("falling back to the offline reasoner"), std::string::npos) << r.output;
+  const auto report = nlohmann::json::parse(test::read_file(out / "metrics.json"));
+  const auto& rows = report.at("rows");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[3].at("name"), "Think2Sing, Sing-CoT subtitles (LLM m)");
+  EXPECT_EQ(report.at("llm").at("offline_fallbacks").get<std::size_t>(), report.at("clips").size());
+  // the fallback reasons offline, so the row equals the offline row
+  EXPECT_DOUBLE_EQ(rows[3].at("metrics").at("lve_mm").get<double>(), rows[2].at("metrics").at("lve_mm").get<double>());
 }
 
 }  // namespace

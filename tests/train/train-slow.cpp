@@ -37,7 +37,7 @@ TEST_P(TrainVariant, HeldOutX0LossHalves) {
   EXPECT_LE(last, 0.5 * first);
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, TrainVariant, ::testing::Values("full", "direct-flame", "lyrics-sub", "no-sub"),
+INSTANTIATE_TEST_SUITE_P(Variants, TrainVariant, ::testing::Values("full", "direct-flame", "lyrics-sub", "no-sub", "regression"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)

@@ -17,7 +17,13 @@ struct ModelBundle {
   std::filesystem::path model;       // NAME.t2s (a training checkpoint works too)
   std::filesystem::path index;       // NAME.agra.sqlite, empty when absent
   std::filesystem::path thresholds;  // NAME.thresholds.json, empty when absent
+  // The baselines trained on the same split, NAME-<variant>.t2s for each of kBaselineVariants
+  // (`eval --baselines all`); a missing one is not listed.
+  std::vector<std::pair<std::string, std::filesystem::path>> baselines;
 };
+
+// The variants `eval --baselines all` compares (model/model-config.h names), in table order.
+inline const std::vector<std::string> kBaselineVariants = {"regression", "direct-flame", "lyrics-sub"};
 
 // `spec` empty = the default model; otherwise a path to a .t2s file. The siblings are looked up by
 // replacing the extension (for a run directory's checkpoint.t2s: the index is not beside it, so

@@ -15,8 +15,13 @@ enum class ModelVariant {
   kDirectFlame,  // same backbone predicts neck, expression and jaw directly (no intensity proxy)
   kLyricsSub,    // the subtitle text of every region is replaced by the lyric line
   kNoSub,        // no subtitles at all (mappers see f_r = 0)
+  // The paper's regression baseline in the style of FaceFormer (no diffusion, no subtitles): the same
+  // audio encoder + transformer backbone regresses [neck, expression, jaw] in one pass (its motion
+  // input is zero and its timestep 0); trained with the same reconstruction/velocity/acceleration
+  // losses. Not FaceFormer itself: no autoregressive decoder, no periodic positional encoding.
+  kRegression,
 };
-std::string variant_name(ModelVariant v);       // "full", "direct-flame", "lyrics-sub", "no-sub"
+std::string variant_name(ModelVariant v);       // "full", "direct-flame", "lyrics-sub", "no-sub", "regression"
 ModelVariant parse_variant(const std::string& name);  // throws UserError for an unknown name
 
 inline constexpr int kAudioChannels = 84;  // 80 log-mel + log f0 + voicing + loudness + onset
@@ -52,12 +57,13 @@ struct ModelConfig {
   int audio_encoder_dim = 0;
   int text_encoder_dim = 0;
 
-  // Width of x0: neck 3 + 42 intensities (full, lyrics-sub, no-sub) or neck 3 + E + jaw 3 (direct-flame).
+  // Width of x0: neck 3 + 42 intensities (full, lyrics-sub, no-sub) or neck 3 + E + jaw 3 (direct-flame, regression).
   int x_dim() const;
   // Output width of one region mapper (neck 3, eyebrows 10, eyes 12, mouth 20; direct-flame: E + 3 for faces).
   int mapper_out(int region) const;
-  bool uses_subtitles() const { return variant != ModelVariant::kNoSub; }
-  bool uses_intensity() const { return variant != ModelVariant::kDirectFlame; }
+  bool uses_subtitles() const { return variant != ModelVariant::kNoSub && variant != ModelVariant::kRegression; }
+  bool uses_intensity() const { return variant != ModelVariant::kDirectFlame && variant != ModelVariant::kRegression; }
+  bool uses_diffusion() const { return variant != ModelVariant::kRegression; }
 };
 
 // Presets: "small" (CPU default, <= 8 M parameters) and "paper" (~22 M). Throws UserError otherwise.

@@ -6,13 +6,17 @@
 //   sing-cot         the model conditioned on offline Sing-CoT subtitles (AGRA over the model's
 //                    index; the clip's own lines are the query, discretised with the index's
 //                    global thresholds as for an unseen singer)
-// plus any extra checkpoints (`extra_models`, e.g. variants trained with --variant), conditioned
-// on the GT subtitles. Set-level FID_fm / FID_dfm / SND per row.
+//   sing-cot (LLM)   the same with an OpenAI-compatible LLM as the reasoner (`llm`); songs where it
+//                    was unreachable fall back to the offline reasoner and are counted in metrics.json
+// plus the bundle's baselines (`baselines`: the regression baseline, direct-flame, lyrics-sub, each
+// trained on the same split) and any extra checkpoints (`extra_models`), each conditioned as it was
+// trained: GT subtitles, the lyric lines (lyrics-sub) or nothing (regression, no-sub). Set-level
+// FID_fm / FID_dfm / SND per row. metrics.json lists the baselines the bundle lacks.
 //
 // Writes metrics.json, metrics.md and index.html (bar charts per metric; for the first clip GT vs
 // generated curves per region with the subtitles as bands, jaw opening vs loudness with beats).
-// Not built yet (issue 9): the FaceFormer-style regression baseline.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +26,7 @@
 #include "think2sing/core/progress.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/eval/metric-set.h"
+#include "think2sing/reasoning/llm-client.h"
 #include "think2sing/reasoning/retrieval-ablation.h"  // clip_query
 
 namespace t2s {
@@ -31,6 +36,8 @@ struct EvaluationRequest {
   std::string split = "test";
   std::string model;  // empty = the embedded default
   std::vector<std::pair<std::string, std::filesystem::path>> extra_models;  // (row name, checkpoint)
+  bool baselines = false;  // also every baseline of the model's bundle (ModelBundle::baselines)
+  std::optional<LlmConfig> llm;  // also a row with Sing-CoT subtitles from this LLM (offline fallback per song)
   std::uint64_t seed = 0;
   std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html
 };

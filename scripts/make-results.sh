@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Regenerates docs/RESULTS.md: the paper's tables for the embedded default model on the held-out
+# split of its own training corpus (the same synthetic corpus `make model` trains on; rebuilt here
+# when WORK_DIR lacks it): `think2sing eval --baselines all` (comparison + ablation rows) and
+# `think2sing index eval` (AGRA / lyrics-only RAG / no retrieval), then checks the paper's orderings.
+#
+#   scripts/make-results.sh BINARY [WORK_DIR] [OUTPUT.md]      (the Makefile's `make results`)
+set -euo pipefail
+bin="${1:?usage: make-results.sh BINARY [WORK_DIR] [OUTPUT.md]}"
+work="${2:-model-work}"
+out="${3:-docs/RESULTS.md}"
+root="$(cd "$(dirname "$0")/.." && pwd)"
+models="$root/models"
+songs="${SONGS:-60}"
+
+start=$(date +%s)
+mkdir -p "$work"
+if [ ! -f "$work/corpus/corpus.done" ]; then
+  "$bin" synth --songs "$songs" --seed 2026 -o "$work/corpus"
+  touch "$work/corpus/corpus.done"
+fi
+[ -f "$work/data/index.sqlite" ] || "$bin" dataset build "$work/corpus" -o "$work/data"
+eval_start=$(date +%s)
+"$bin" eval "$work/data" --baselines all -o "$work/results" > /dev/null
+eval_seconds=$(( $(date +%s) - eval_start ))
+"$bin" index eval "$work/data" --index "$models/think2sing-small.agra.sqlite" -o "$work/results/retrieval.md" > /dev/null
+/usr/bin/python3 "$root/scripts/results-markdown.py" "$work/results" "$eval_seconds" > "$out.tmp"
+mv "$out.tmp" "$out"
+echo "make-results: wrote $out in $(( $(date +%s) - start )) s" >&2
