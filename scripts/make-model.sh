@@ -5,7 +5,8 @@
 #
 #   scripts/make-model.sh BINARY [WORK_DIR]      (the Makefile's `make model`)
 #
-# Override the size with SONGS=…, STEPS=…, BATCH=… (docs/MODEL.md records what was shipped).
+# Override the size with SONGS=…, STEPS=…, BATCH=… (docs/MODEL.md records what was shipped); BASELINES="regression
+# direct-flame lyrics-sub" also trains those variants on the same split (models/think2sing-small-VARIANT.t2s).
 set -euo pipefail
 bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
 work="${2:-model-work}"
@@ -35,4 +36,12 @@ cp "$work/data/thresholds.json" "$models/think2sing-small.thresholds.json.tmp"
 mv "$models/think2sing-small.thresholds.json.tmp" "$models/think2sing-small.thresholds.json"
 # the held-out curve and the adaptive weights (every --log-every steps), not every step
 grep -E '"heldout_x0"|"weights"' "$work/run/metrics.jsonl" > "$models/think2sing-small.metrics.jsonl"
+# Baselines on the same split and settings (`eval --baselines all`), e.g. BASELINES="regression direct-flame lyrics-sub".
+for variant in ${BASELINES:-}; do
+  resume=()
+  [ -f "$work/run-$variant/checkpoint.t2s" ] && resume=(--resume)
+  "$bin" --threads 1 train "$work/data" -o "$work/run-$variant" --preset small --variant "$variant" \
+    --train-steps "$steps" --batch-size "$batch" --seed 2026 --checkpoint-every 250 --eval-windows 64 \
+    --release "$models/think2sing-small-$variant.t2s" "${resume[@]}"
+done
 echo "make-model: done in $(( $(date +%s) - start )) s" >&2

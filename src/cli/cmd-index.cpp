@@ -2,11 +2,16 @@
 // score weights on the training split, and report the retrieval ablation on a split.
 #include <fmt/format.h>
 
+#include <set>
+
 #include "commands.h"
 #include "options.h"
 #include "progress-bar.h"
 #include "think2sing/core/atomic-file.h"
+#include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/dataset/clip-record.h"
+#include "think2sing/dataset/dataset-index.h"
 #include "think2sing/reasoning/retrieval-ablation.h"
 #include "think2sing/retrieval/agra-index.h"
 
@@ -27,7 +32,18 @@ std::filesystem::path index_path(const IndexOptions& o) {
   return o.index.empty() ? std::filesystem::path(o.data) / "agra.sqlite" : std::filesystem::path(o.index);
 }
 
-void tune(const IndexOptions& o, const std::filesystem::path& path) {
+// `required`: an explicit `index tune` (a user error when there is nothing to fit) rather than the
+// fit that `index build` runs by default (skipped with a warning then).
+void tune(const IndexOptions& o, const std::filesystem::path& path, bool required) {
+  std::set<std::string> songs;
+  for (const auto& name : dataset_clips(o.data, "train"))
+    songs.insert(read_clip_record(std::filesystem::path(o.data) / "clips" / name / "record.json").song_id);
+  if (songs.size() < 2) {
+    const std::string why = fmt::format("the training split has {} song(s); leave-one-song-out needs at least 2", songs.size());
+    if (required) throw UserError("index tune: " + why);
+    log_warn("not fitting the AGRA weights ({}): the index keeps the untuned ones", why);
+    return;
+  }
   AgraIndex index(path);
   SingCotOptions sing_cot;
   sing_cot.top_k = o.top_k;
@@ -54,14 +70,14 @@ void add_index_command(CLI::App& root, CommandRegistry& registry) {
     const std::filesystem::path target = o->output.empty() ? std::filesystem::path(o->data) / "agra.sqlite" : std::filesystem::path(o->output);
     const std::size_t lines = build_agra_index(o->data, target);
     log_info("AGRA index: {} training lines -> {}", lines, target.string());
-    if (o->tune) tune(*o, target);
+    if (o->tune) tune(*o, target, false);
     fmt::print("{}\n", target.string());
   });
 
   auto* tune_cmd = cmd->add_subcommand("tune", "Fit the level/emotion weights of DATA/agra.sqlite (or --index) by leave-one-song-out on the training split");
   tune_cmd->add_option("data", o->data, "Dataset directory")->required()->check(CLI::ExistingDirectory);
   add_index_option(tune_cmd, &o->index);
-  registry.add(tune_cmd, [o] { tune(*o, index_path(*o)); });
+  registry.add(tune_cmd, [o] { tune(*o, index_path(*o), true); });
 
   auto* eval = cmd->add_subcommand("eval", "Retrieval ablation on DATA/agra.sqlite (or --index): offline Sing-CoT vs the annotated subtitles of a split (event F1, pass@k)");
   eval->add_option("data", o->data, "Dataset directory")->required()->check(CLI::ExistingDirectory);
