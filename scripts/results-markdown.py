@@ -60,6 +60,33 @@ if fdd:
 out.append("| ordering | result | numbers |\n| --- | --- | --- |")
 out.extend(checks)
 out.append("")
+# Where an ordering fails, the likely reason, stated with this report's own numbers.
+reasons = []
+reg = others["regression baseline"]
+if reg and cot and reg["lve_mm"] < cot["lve_mm"]:
+    reasons.append(
+        f"- **The regression baseline beats the diffusion model on LVE/FVE/SND** ({reg['lve_mm']:.2f} vs "
+        f"{cot['lve_mm']:.2f} mm LVE). A deterministic regressor trained with L2 predicts the conditional mean, "
+        "which is what per-frame vertex errors reward; the diffusion model draws one plausible performance, whose "
+        "error also carries the spread of plausible motions. On this synthetic corpus the performer's mouth and "
+        "jaw follow the audio closely, so the mean is a strong answer. The regressor's motion is damped: Freeze "
+        f"{reg['freeze_rate_percent']:.1f} % vs {cot['freeze_rate_percent']:.1f} % (GT {reg['gt_freeze_rate_percent']:.1f} %), "
+        f"upper-face dynamics FDD {reg['fdd_paper']:.1f} vs {cot['fdd_paper']:.1f} (10⁻² mm², 0 = the GT's), and it "
+        "does not follow the subtitles (adherence F1 "
+        f"{reg['adherence']['mean_f1'] if reg.get('adherence') else float('nan'):.3f} vs "
+        f"{cot['adherence']['mean_f1'] if cot.get('adherence') else float('nan'):.3f}). The paper compares on real singing "
+        "(SingMoSub), which we cannot reproduce here.")
+if gt and cot and gt["lve_mm"] > cot["lve_mm"]:
+    reasons.append(
+        f"- **GT subtitles vs Sing-CoT subtitles on LVE** ({gt['lve_mm']:.3f} vs {cot['lve_mm']:.3f} mm): a difference "
+        f"of {gt['lve_mm'] - cot['lve_mm']:.3f} mm over {len(report['clips'])} songs (one sampling seed: `eval --seed`). "
+        "Likely the same effect as above: subtitles transferred from retrieved lines ask for less specific motion than "
+        "the annotated ones, and LVE rewards motion nearer the mean; upper-face dynamics (FDD "
+        f"{gt['fdd_paper']:.1f} vs {cot['fdd_paper']:.1f}) and SND are nearer the GT with the GT subtitles.")
+if reasons:
+    out.append("Why an ordering fails here:\n")
+    out.extend(reasons)
+    out.append("")
 out.append("## Retrieval ablation (`think2sing index eval`, offline Sing-CoT vs the annotated subtitles)\n")
 out.append((results / "retrieval.md").read_text().strip() + "\n")
 print("\n".join(out))
