@@ -7,7 +7,7 @@ BIN      := $(BUILD)/bin/think2sing
 DEMO_OUT ?= demo-out
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: setup configure build test demo model results clean
+.PHONY: setup configure build test demo model results clean fuzz test-sanitize
 
 setup:
 	bash scripts/setup.sh
@@ -31,6 +31,23 @@ demo: build
 # Retrains the embedded default model (models/think2sing-small.*) from scratch; see docs/MODEL.md.
 model: build
 	bash scripts/make-model.sh $(BIN) $(BUILD)/model-work
+
+# libFuzzer targets (clang) for every parser of user input, tests/fuzz/; each runs FUZZ_SECONDS on its
+# seed corpus after replaying tests/fuzz/regressions/. See docs/RELIABILITY.md.
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 30
+FUZZ_TARGETS ?= lrc srt npy npz analysis-json llm checkpoint
+fuzz: setup
+	cmake -S tests/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# ASan + UBSan build of the torch-free stages' unit tests (tests/sanitize/), run by ctest.
+SANITIZE_BUILD ?= build-sanitize
+test-sanitize: build
+	cmake -S tests/sanitize -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE= -DT2S_BINARY=$(abspath $(BIN))
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
 # Regenerates docs/RESULTS.md: the paper's tables for the default model on its held-out split.
 results: build

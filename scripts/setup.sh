@@ -23,6 +23,8 @@ PACKAGES=(
   libeigen3-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-scipy ffmpeg
+  # fuzzing (make fuzz: clang's libFuzzer and sanitizer runtimes)
+  clang libclang-rt-14-dev
   # singing voice for the synthetic corpus and the test songs
   festival festvox-kallpc16k
   # glTF export checks (tests/export/js: glTF-Validator, three.js in headless Chromium; node >= 20)

@@ -1,11 +1,16 @@
 #include "think2sing/core/atomic-file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <set>
 
 #include "think2sing/core/error.h"
 
@@ -42,6 +47,31 @@ void unregister_temp(int slot) {
   g_slots[slot].used = false;
 }
 
+// Temporary files left in `dir` by a killed run (kill -9 skips every cleanup): removed when the
+// process that made them is gone (a live process's file, or a reused pid's, is left alone). Each
+// directory is scanned once per process, so writing many files into one folder stays linear.
+void remove_stale_temps(const std::filesystem::path& dir) {
+  static std::mutex mutex;
+  static std::set<std::string> scanned;
+  std::error_code ec;
+  {
+    std::lock_guard lock(mutex);
+    if (!scanned.insert(std::filesystem::absolute(dir, ec).lexically_normal().string()).second) return;
+  }
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto at = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
+    char* rest = nullptr;
+    const long pid = std::strtol(name.c_str() + at + 5, &rest, 10);
+    if (pid <= 0 || pid == ::getpid() || !rest || *rest != '-') continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      std::filesystem::remove(it->path(), rm);
+    }
+  }
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
@@ -51,6 +81,7 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   if (!std::filesystem::is_directory(dir, ec)) {
     throw UserError("cannot write '" + target_.string() + "': directory '" + dir.string() + "' does not exist");
   }
+  remove_stale_temps(dir);
   temp_ = dir / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                  std::to_string(g_counter++));
   slot_ = register_temp(temp_.string());

@@ -1,5 +1,8 @@
 #include "think2sing/dataset/clip-record.h"
 
+#include <cstdint>
+#include <limits>
+
 #include "think2sing/core/error.h"
 #include "think2sing/io/text-file.h"
 
@@ -10,6 +13,21 @@ nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*
 std::optional<double> opt_from(const nlohmann::json& j, const char* key) {
   if (!j.contains(key) || j[key].is_null()) return std::nullopt;
   return j[key].get<double>();
+}
+
+// An integer member that fits T: nlohmann's get<int>() of 1e30 is undefined behaviour, and a
+// record is a file on disk that anything may have written.
+template <typename T>
+T integer_at(const nlohmann::json& j, const char* key, const std::string& source) {
+  const auto& v = j.at(key);
+  constexpr auto lo = static_cast<std::int64_t>(std::numeric_limits<T>::min());
+  constexpr auto hi = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() <= hi) return static_cast<T>(v.get<std::uint64_t>());
+  if (v.is_number_integer() && !v.is_number_unsigned()) {
+    const auto x = v.get<std::int64_t>();
+    if (x >= lo && (x < 0 || static_cast<std::uint64_t>(x) <= hi)) return static_cast<T>(x);
+  }
+  throw InputError(source, std::string("malformed clip record: '") + key + "' must be an integer in range, got " + v.dump());
 }
 
 }  // namespace
@@ -52,7 +70,7 @@ nlohmann::json clip_record_json(const ClipRecord& r) {
 ClipRecord clip_record_from_json(const nlohmann::json& j, const std::string& source) {
   try {
     ClipRecord r;
-    r.format_version = j.at("format_version").get<int>();
+    r.format_version = integer_at<int>(j, "format_version", source);
     if (r.format_version != 1) throw InputError(source, "unsupported record format version " + std::to_string(r.format_version));
     r.name = j.at("name").get<std::string>();
     r.song_id = j.at("song_id").get<std::string>();
@@ -61,7 +79,7 @@ ClipRecord clip_record_from_json(const nlohmann::json& j, const std::string& sou
     r.head_model = j.at("head_model").get<std::string>();
     r.duration = j.at("duration").get<double>();
     r.fps = j.at("fps").get<double>();
-    r.frames = j.at("frames").get<std::size_t>();
+    r.frames = integer_at<std::size_t>(j, "frames", source);
     r.silence_rate = j.at("silence_rate").get<double>();
     r.tempo_bpm = j.at("tempo_bpm").get<double>();
     r.beats = j.at("beats").get<std::vector<double>>();
@@ -71,7 +89,7 @@ ClipRecord clip_record_from_json(const nlohmann::json& j, const std::string& sou
       line.end = l.at("end").get<double>();
       line.text = l.at("text").get<std::string>();
       line.emotion = l.at("emotion").get<std::string>();
-      line.syllables = l.at("syllables").get<int>();
+      line.syllables = integer_at<int>(l, "syllables", source);
       line.descriptors.volume_dbfs = opt_from(l, "volume_dbfs");
       line.descriptors.pitch_hz = opt_from(l, "pitch_hz");
       line.descriptors.rate_syllables_per_s = opt_from(l, "rate_syllables_per_s");

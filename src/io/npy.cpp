@@ -252,6 +252,8 @@ NpyArray parse_npy(std::string_view bytes, const std::string& context) {
     fail(context, "unsupported dtype '" + descr + "'");
   }
   if (a.kind == NpyKind::kFloat && a.itemsize < 4) fail(context, "float16 arrays are not supported");
+  // numpy's bool is one byte; '<b8' is no numpy dtype (and would be written back as '|b1').
+  if (a.kind == NpyKind::kBool && a.itemsize != 1) fail(context, "unsupported dtype '" + descr + "'");
   if (a.itemsize == 0) fail(context, "zero-width dtype '" + descr + "'");
   // Element count with overflow guard, then size check against the payload.
   std::size_t count = 1;

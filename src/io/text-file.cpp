@@ -1,5 +1,6 @@
 #include "think2sing/io/text-file.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -44,6 +45,28 @@ std::optional<std::size_t> find_invalid_utf8(std::string_view s) {
     i += len;
   }
   return std::nullopt;
+}
+
+std::string utf8_excerpt(std::string_view bytes, std::size_t max_bytes) {
+  std::string out;
+  out.reserve(std::min(bytes.size(), max_bytes));
+  while (!bytes.empty()) {
+    const auto bad = find_invalid_utf8(bytes);
+    const std::size_t good = bad ? *bad : bytes.size();
+    if (out.size() + good > max_bytes) {
+      // Cut before the first code point that does not fit whole.
+      std::size_t n = max_bytes - out.size();
+      while (n > 0 && (static_cast<unsigned char>(bytes[n]) & 0xC0) == 0x80) --n;
+      out.append(bytes.substr(0, n));
+      return out;
+    }
+    out.append(bytes.substr(0, good));
+    if (!bad) break;
+    if (out.size() + 1 > max_bytes) break;
+    out.push_back('?');
+    bytes.remove_prefix(good + 1);
+  }
+  return out;
 }
 
 std::string checked_utf8_text(std::string text, const std::string& source) {

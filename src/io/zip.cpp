@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "think2sing/core/error.h"
@@ -138,18 +139,33 @@ std::string ZipReader::read(const ZipMember& m, std::uint64_t max_size) const {
     if (m.compressed_size != m.size) throw bad("stored member with inconsistent sizes");
     out = bytes_.substr(data, m.size);
   } else {
-    out.resize(m.size);
     z_stream zs{};
     if (inflateInit2(&zs, -MAX_WBITS) != Z_OK) throw InternalError("zlib inflateInit2 failed");
     zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes_.data() + data));
     zs.avail_in = static_cast<uInt>(m.compressed_size);
-    zs.next_out = reinterpret_cast<Bytef*>(out.data());
-    zs.avail_out = static_cast<uInt>(m.size);
-    int rc = inflate(&zs, Z_FINISH);
-    std::uint64_t produced = zs.total_out;
-    // A stream that wants more output than declared is a lie (zip bomb or corruption).
-    bool more = rc == Z_BUF_ERROR && zs.avail_out == 0;
+    // Inflate in 1 MiB steps: memory follows what the stream produces, not what the header claims
+    // (a 1 KB file declaring a 2 GiB member must not cost 2 GiB).
+    std::uint64_t produced = 0;
+    int rc = Z_OK;
+    while (rc == Z_OK && produced < m.size) {
+      const std::uint64_t grow = std::min<std::uint64_t>(m.size - produced, 1u << 20);
+      out.resize(produced + grow);
+      zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
+      zs.avail_out = static_cast<uInt>(grow);
+      rc = inflate(&zs, Z_NO_FLUSH);
+      produced = zs.total_out;
+    }
+    // At the declared size the stream must end: more output is a lie (zip bomb or corruption).
+    bool more = false;
+    if (rc == Z_OK && produced == m.size) {
+      unsigned char probe = 0;
+      zs.next_out = &probe;
+      zs.avail_out = 1;
+      rc = inflate(&zs, Z_FINISH);
+      more = zs.avail_out == 0;
+    }
     inflateEnd(&zs);
+    out.resize(produced);
     if (more) throw bad("inflates to more than its declared size");
     if (rc != Z_STREAM_END || produced != m.size) throw bad("corrupt deflate data");
   }

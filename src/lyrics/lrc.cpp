@@ -1,5 +1,6 @@
 // LRC lyrics: parse and write (see timed-lyrics.h for the conventions).
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -64,7 +65,10 @@ std::string parse_words(std::string_view text, double line_start, std::vector<Ly
   };
   while (pos < text.size()) {
     if (text[pos] == '<') {
-      auto close = text.find('>', pos);
+      // A tag ends at the next '>' unless another '<' comes first: then this '<' is text (and
+      // stays text when write_lrc puts a word time right after it).
+      auto close = text.find_first_of("<>", pos + 1);
+      if (close != std::string_view::npos && text[close] == '<') close = std::string_view::npos;
       double t;
       if (close != std::string_view::npos && parse_lrc_time(text.substr(pos + 1, close - pos - 1), &t)) {
         any_tag = true;
@@ -145,8 +149,12 @@ TimedLyrics parse_lrc(std::string_view text, const std::string& source) {
   double offset = 0.0;
   if (auto it = out.tags.find("offset"); it != out.tags.end()) {
     char* end = nullptr;
+    errno = 0;
     long ms = std::strtol(it->second.c_str(), &end, 10);
     if (end == it->second.c_str() || *end != '\0') fail(source, 0, "bad [offset:] tag '" + it->second + "'");
+    // Beyond the longest time a tag can hold (999:59.999): a typo, not an offset.
+    if (errno == ERANGE || std::labs(ms) > 999L * 60'000 + 59'999)
+      fail(source, 0, "[offset:] tag '" + it->second + "' is out of range (at most 999:59.999 in milliseconds)");
     offset = static_cast<double>(ms) / 1000.0;
   }
   double length = -1.0;
@@ -156,7 +164,14 @@ TimedLyrics parse_lrc(std::string_view text, const std::string& source) {
   }
 
   std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.time < b.time; });
-  auto shift = [offset](double t) { return t < 0 ? t : std::max(0.0, t - offset); };
+  // A negative offset can move a time past the longest a tag can hold; write_lrc could not write it.
+  constexpr double kMaxTime = 999 * 60 + 59.994;  // 999:59.99 once rounded to centiseconds
+  auto shift = [&](double t) {
+    if (t < 0) return t;
+    const double shifted = std::max(0.0, t - offset);
+    if (shifted > kMaxTime) fail(source, 0, "a time (after [offset:]) is past 999:59.99");
+    return shifted;
+  };
   for (std::size_t k = 0; k < entries.size(); ++k) {
     if (entries[k].terminator) continue;
     LyricLine line = std::move(entries[k].line);
@@ -199,6 +214,8 @@ std::string write_lrc(const TimedLyrics& lyrics) {
     const auto& line = lyrics.lines[i];
     out += "[" + lrc_time(line.start) + "]";
     if (line.words.empty()) {
+      // Text that begins with '[' would read as a tag: a space keeps it text (parse_lrc trims it).
+      if (!line.text.empty() && line.text.front() == '[') out += ' ';
       out += line.text;
     } else {
       for (std::size_t w = 0; w < line.words.size(); ++w) {

@@ -57,6 +57,8 @@ Generator Generator::load(const std::filesystem::path& path, const std::string& 
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), std::string("checkpoint header: ") + e.what());
   }
+  if (impl->window < 1 || impl->window > 65536)
+    throw InputError(path.string(), "checkpoint header: window of " + std::to_string(impl->window) + " frames is not in [1, 65536]");
   if (static_cast<int>(impl->stats.motion_mean.size()) != impl->config.num_expressions + 3)
     throw InputError(path.string(), "checkpoint header: normalisation stats do not match the config");
   try {

@@ -1,5 +1,9 @@
 #include "think2sing/model/model-config.h"
 
+#include <cstdint>
+#include <limits>
+#include <optional>
+
 #include "think2sing/core/error.h"
 
 namespace t2s {
@@ -65,33 +69,47 @@ nlohmann::json model_config_json(const ModelConfig& c) {
   return j;
 }
 
+namespace {
+// An integer member in int range. nlohmann's get<int>() of 1e30 or of an out-of-range integer is
+// undefined behaviour; a checkpoint header is untrusted input.
+int int_field(const nlohmann::json& j, const char* key, std::optional<int> fallback = std::nullopt) {
+  if (fallback && !j.contains(key)) return *fallback;
+  const auto& v = j.at(key);
+  if (!v.is_number_integer()) throw UserError(std::string("model config: '") + key + "' must be an integer, got " + v.dump());
+  if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                             : (v.get<std::int64_t>() < std::numeric_limits<int>::min() || v.get<std::int64_t>() > std::numeric_limits<int>::max()))
+    throw UserError(std::string("model config: '") + key + "' is out of range: " + v.dump());
+  return static_cast<int>(v.get<std::int64_t>());
+}
+}  // namespace
+
 ModelConfig model_config_from_json(const nlohmann::json& j) {
   try {
     ModelConfig c;
     c.preset = j.at("preset").get<std::string>();
     c.variant = parse_variant(j.at("variant").get<std::string>());
-    c.num_expressions = j.at("num_expressions").get<int>();
+    c.num_expressions = int_field(j, "num_expressions");
     c.head_model = j.at("head_model").get<std::string>();
-    c.d_model = j.at("d_model").get<int>();
-    c.heads = j.at("heads").get<int>();
-    c.ff_mult = j.at("ff_mult").get<int>();
-    c.audio_layers = j.at("audio_layers").get<int>();
-    c.init_layers = j.at("init_layers").get<int>();
-    c.mapper_layers = j.at("mapper_layers").get<int>();
-    c.text_dim = j.at("text_dim").get<int>();
-    c.text_layers = j.at("text_layers").get<int>();
-    c.text_max_tokens = j.at("text_max_tokens").get<int>();
-    c.hash_buckets = j.at("hash_buckets").get<int>();
-    c.vocab_words = j.at("vocab_words").get<int>();
-    c.max_relative = j.at("max_relative").get<int>();
-    c.i2m_dim = j.at("i2m_dim").get<int>();
-    c.i2m_layers = j.at("i2m_layers").get<int>();
-    c.diffusion_steps = j.at("diffusion_steps").get<int>();
+    c.d_model = int_field(j, "d_model");
+    c.heads = int_field(j, "heads");
+    c.ff_mult = int_field(j, "ff_mult");
+    c.audio_layers = int_field(j, "audio_layers");
+    c.init_layers = int_field(j, "init_layers");
+    c.mapper_layers = int_field(j, "mapper_layers");
+    c.text_dim = int_field(j, "text_dim");
+    c.text_layers = int_field(j, "text_layers");
+    c.text_max_tokens = int_field(j, "text_max_tokens");
+    c.hash_buckets = int_field(j, "hash_buckets");
+    c.vocab_words = int_field(j, "vocab_words");
+    c.max_relative = int_field(j, "max_relative");
+    c.i2m_dim = int_field(j, "i2m_dim");
+    c.i2m_layers = int_field(j, "i2m_layers");
+    c.diffusion_steps = int_field(j, "diffusion_steps");
     c.beta_start = j.at("beta_start").get<double>();
     c.beta_end = j.at("beta_end").get<double>();
     c.subtitle_dropout = j.at("subtitle_dropout").get<double>();
-    c.audio_encoder_dim = j.value("audio_encoder_dim", 0);
-    c.text_encoder_dim = j.value("text_encoder_dim", 0);
+    c.audio_encoder_dim = int_field(j, "audio_encoder_dim", 0);
+    c.text_encoder_dim = int_field(j, "text_encoder_dim", 0);
     if (c.d_model <= 0 || c.heads <= 0 || c.d_model % c.heads != 0 || c.diffusion_steps < 1 || c.num_expressions <= 0)
       throw UserError("model config: inconsistent sizes");
     return c;

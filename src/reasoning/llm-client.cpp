@@ -7,12 +7,14 @@
 #include <httplib.h>
 #endif
 
+#include <algorithm>
 #include <cstdlib>
 #include <thread>
 
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
 #include "think2sing/io/sqlite-db.h"
+#include "think2sing/io/text-file.h"
 #include "think2sing/reasoning/sing-cot.h"
 
 namespace t2s {
@@ -41,6 +43,28 @@ std::pair<std::string, std::string> split_url(const std::string& url) {
   return {base, path};
 }
 
+// Deepest nesting of [ and { outside strings. Parsing 10 MB of '[' would build 10 million nested
+// values (~1 GB); no chat completion or Sing-CoT answer nests more than a few levels.
+constexpr std::size_t kMaxJsonDepth = 256;
+std::size_t json_depth(std::string_view s) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false, escape = false;
+  for (const char c : s) {
+    if (in_string) {
+      if (escape) escape = false;
+      else if (c == '\\') escape = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
 }  // namespace
 
 fs::path default_llm_cache_path() {
@@ -52,6 +76,7 @@ fs::path default_llm_cache_path() {
 
 std::optional<nlohmann::json> extract_json_object(std::string_view text) {
   auto parse = [](std::string_view s) -> std::optional<nlohmann::json> {
+    if (json_depth(s) > kMaxJsonDepth) return std::nullopt;
     auto j = nlohmann::json::parse(s, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return std::nullopt;
     return j;
@@ -64,8 +89,13 @@ std::optional<nlohmann::json> extract_json_object(std::string_view text) {
     if (close != std::string_view::npos)
       if (auto j = parse(text.substr(body + 1, close - body - 1))) return j;
   }
-  // The first balanced {...} (braces inside strings skipped).
-  for (std::size_t start = text.find('{'); start != std::string_view::npos; start = text.find('{', start + 1)) {
+  // The first balanced {...} (braces inside strings skipped). Only the first kMaxOpenings '{' are
+  // tried: each try scans to the end of an unbalanced answer, so trying every brace of a 10 MB
+  // answer of braces would take hours.
+  constexpr int kMaxOpenings = 64;
+  int openings = 0;
+  for (std::size_t start = text.find('{'); start != std::string_view::npos && openings++ < kMaxOpenings;
+       start = text.find('{', start + 1)) {
     int depth = 0;
     bool in_string = false, escape = false;
     for (std::size_t i = start; i < text.size(); ++i) {
@@ -140,9 +170,29 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
     if (!config_.api_key.empty()) headers.emplace("Authorization", "Bearer " + config_.api_key);
     ++requests_;
     ++tries;
-    auto res = client.Post(path_, headers, send.dump(), "application/json");
+    // The overall deadline holds while the answer arrives too: a server that keeps sending a byte
+    // now and then never trips the read timeout. Answers are capped at kMaxAnswerBytes.
+    constexpr std::size_t kMaxAnswerBytes = 64u << 20;
+    httplib::Request req;
+    req.method = "POST";
+    req.path = path_;
+    req.headers = headers;
+    req.headers.emplace("Content-Type", "application/json");
+    req.body = send.dump();
+    std::string answer;
+    bool too_large = false;
+    req.content_receiver = [&](const char* data, std::size_t n, std::uint64_t, std::uint64_t) {
+      if (answer.size() + n > kMaxAnswerBytes) return !(too_large = true);
+      answer.append(data, n);
+      return clock::now() < deadline;
+    };
+    req.progress = [&](std::uint64_t, std::uint64_t) { return clock::now() < deadline; };
+    auto res = client.send(req);
+    if (res) res->body = std::move(answer);
     bool retry = false;
-    if (!res) {
+    if (!res && too_large) {
+      throw BackendUnavailable(fmt::format("{}{}: the answer is larger than {} MiB", base_, path_, kMaxAnswerBytes >> 20));
+    } else if (!res) {
       last_problem = fmt::format("cannot reach {}{}: {} (request timeout {:.1f} s)", base_, path_, httplib::to_string(res.error()), t);
       retry = true;
     } else if (res->status == 400 && config_.json_mode && res->body.find("response_format") != std::string::npos) {
@@ -154,13 +204,14 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
       last_problem = fmt::format("{}{} answered HTTP {}", base_, path_, res->status);
       retry = true;
     } else if (res->status != 200) {
-      throw BackendUnavailable(fmt::format("{}{} answered HTTP {}: {}", base_, path_, res->status, res->body.substr(0, 300)));
+      throw BackendUnavailable(fmt::format("{}{} answered HTTP {}: {}", base_, path_, res->status, utf8_excerpt(res->body, 300)));
     } else {
-      auto j = nlohmann::json::parse(res->body, nullptr, false);
+      auto j = json_depth(res->body) > kMaxJsonDepth ? nlohmann::json(nlohmann::json::value_t::discarded)
+                                                     : nlohmann::json::parse(res->body, nullptr, false);
       if (j.is_discarded() || !j.contains("choices") || !j["choices"].is_array() || j["choices"].empty() ||
           !j["choices"][0].contains("message") || !j["choices"][0]["message"].contains("content") ||
           !j["choices"][0]["message"]["content"].is_string()) {
-        throw BackendUnavailable(fmt::format("{}{}: the answer is not a chat completion: {}", base_, path_, res->body.substr(0, 200)));
+        throw BackendUnavailable(fmt::format("{}{}: the answer is not a chat completion: {}", base_, path_, utf8_excerpt(res->body, 200)));
       }
       std::string content = j["choices"][0]["message"]["content"].get<std::string>();
       if (cache_) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <map>
 
@@ -36,12 +37,30 @@ nlohmann::json subs_json(const std::vector<MotionSubtitle>& subs) {
   return a;
 }
 
-// Reads {"subtitles": [...]}; every entry that cannot be used becomes a finding.
-Draft parse_subtitles_answer(const std::string& answer, const SingCotInput& in) {
+// A string member of an object; `fallback` when absent, not a string, or `j` is no object (an
+// answer may hold anything: nlohmann's value() would throw a type_error there).
+std::string string_field(const nlohmann::json& j, const char* key, std::string fallback = {}) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+// A 1-based line number member; 0 when absent or not an integer.
+int line_field(const nlohmann::json& j) {
+  if (!j.is_object()) return 0;
+  const auto it = j.find("line");
+  if (it == j.end() || !it->is_number_integer()) return 0;
+  const auto n = it->get<std::int64_t>();
+  return n >= 1 && n <= 1'000'000 ? static_cast<int>(n) : 0;
+}
+
+}  // namespace
+
+Draft read_subtitles_answer(const std::string& answer, const SingCotInput& in) {
   Draft d;
   auto j = extract_json_object(answer);
   if (!j || !j->contains("subtitles") || !(*j)["subtitles"].is_array()) {
-    std::string snippet = answer.substr(0, 120);
+    std::string snippet = utf8_excerpt(answer, 120);  // quoted in the next prompt and the trace: valid UTF-8
     for (char& c : snippet)
       if (c == '\n') c = ' ';
     d.findings.push_back({"format", std::nullopt, -1, true,
@@ -53,8 +72,8 @@ Draft parse_subtitles_answer(const std::string& answer, const SingCotInput& in) 
   int n = 0;
   for (const auto& e : (*j)["subtitles"]) {
     ++n;
-    const std::string region_text = e.value("region", std::string());
-    const int line = e.contains("line") && e["line"].is_number_integer() ? e["line"].get<int>() : 0;
+    const std::string region_text = string_field(e, "region");
+    const int line = line_field(e);
     const int line_index = line >= 1 && line <= static_cast<int>(in.lines.size()) ? line - 1 : -1;
     auto region = parse_region(region_text);
     if (!region) {
@@ -75,6 +94,42 @@ Draft parse_subtitles_answer(const std::string& answer, const SingCotInput& in) 
   return d;
 }
 
+EmotionResult read_emotion_answer(const std::string& answer, const SingCotInput& in) {
+  // Lines the answer leaves out (or labels outside the set) take the lexicon's label.
+  EmotionResult r;
+  for (const auto& l : in.lines) r.lines.push_back(classify_affect(lyric_affect(l.text), acoustic_arousal(l.descriptors)));
+  if (auto j = extract_json_object(answer)) {
+    if (auto e = parse_emotion(string_field(*j, "song_emotion"))) r.song = *e;
+    if (j->contains("lines") && (*j)["lines"].is_array()) {
+      for (const auto& l : (*j)["lines"]) {
+        const int n = line_field(l);
+        auto e = parse_emotion(string_field(l, "emotion"));
+        if (n >= 1 && n <= static_cast<int>(r.lines.size()) && e) r.lines[static_cast<std::size_t>(n - 1)] = *e;
+      }
+    }
+  }
+  return r;
+}
+
+std::vector<Finding> read_judge_answer(const std::string& answer, const SingCotInput& in) {
+  std::vector<Finding> out;
+  auto j = extract_json_object(answer);
+  if (!j) return out;  // an unreadable judgement does not veto subtitles the rules accept
+  const double score = (*j).contains("score") && (*j)["score"].is_number() ? (*j)["score"].get<double>() : 1.0;
+  const bool pass = (*j).contains("pass") && (*j)["pass"].is_boolean() ? (*j)["pass"].get<bool>() : score >= 0.8;
+  if (j->contains("problems") && (*j)["problems"].is_array()) {
+    for (const auto& p : (*j)["problems"]) {
+      const int n = line_field(p);
+      out.push_back({"judge", parse_region(string_field(p, "region")),
+                     n >= 1 && n <= static_cast<int>(in.lines.size()) ? n - 1 : -1, !pass, string_field(p, "problem", "unspecified")});
+    }
+  }
+  if (!pass && out.empty()) out.push_back({"judge", std::nullopt, -1, true, fmt::format("the validator scored the subtitles {:.2f}", score)});
+  return out;
+}
+
+namespace {
+
 class LlmReasoner final : public SingCotBackend {
  public:
   LlmReasoner(LlmClient& client, const fs::path& dir) : client_(client) {
@@ -86,20 +141,7 @@ class LlmReasoner final : public SingCotBackend {
 
   EmotionResult lyrics2emo(const SingCotInput& in, const Feedback& fb, StepRecord& rec) override {
     const std::string prompt = fill_template(templates_["lyrics2emo"], {{"lines", line_list(in)}, {"feedback", feedback_block(fb)}});
-    const std::string answer = ask(prompt, rec);
-    // Lines the answer leaves out (or labels outside the set) take the lexicon's label.
-    EmotionResult r;
-    for (const auto& l : in.lines) r.lines.push_back(classify_affect(lyric_affect(l.text), acoustic_arousal(l.descriptors)));
-    if (auto j = extract_json_object(answer)) {
-      if (auto e = parse_emotion(j->value("song_emotion", std::string()))) r.song = *e;
-      if (j->contains("lines") && (*j)["lines"].is_array()) {
-        for (const auto& l : (*j)["lines"]) {
-          const int n = l.contains("line") && l["line"].is_number_integer() ? l["line"].get<int>() : 0;
-          auto e = parse_emotion(l.value("emotion", std::string()));
-          if (n >= 1 && n <= static_cast<int>(r.lines.size()) && e) r.lines[static_cast<std::size_t>(n - 1)] = *e;
-        }
-      }
-    }
+    EmotionResult r = read_emotion_answer(ask(prompt, rec), in);
     song_ = r.song;
     emotions_ = r.lines;
     return r;
@@ -122,7 +164,7 @@ class LlmReasoner final : public SingCotBackend {
     }
     const std::string prompt = fill_template(
         templates_["emo2subs"], {{"song_emotion", std::string(emotion_name(emo.song))}, {"lines", lines}, {"feedback", feedback_block(fb)}});
-    return parse_subtitles_answer(ask(prompt, rec), in);
+    return read_subtitles_answer(ask(prompt, rec), in);
   }
 
   Draft refine(const SingCotInput& in, const Draft& draft, const Feedback& fb, StepRecord& rec) override {
@@ -131,7 +173,7 @@ class LlmReasoner final : public SingCotBackend {
     const std::string prompt =
         fill_template(templates_["refine"], {{"vocabulary", vocabulary}, {"duration", fmt::format("{:.2f}", in.duration)},
                                              {"draft", subs_json(draft.subtitles).dump()}, {"feedback", feedback_block(fb)}});
-    Draft d = parse_subtitles_answer(ask(prompt, rec), in);
+    Draft d = read_subtitles_answer(ask(prompt, rec), in);
     // Vocabulary normalisation of what the model wrote; what cannot be understood stays as
     // written so that the validator reports it.
     for (auto& s : d.subtitles)
@@ -145,21 +187,7 @@ class LlmReasoner final : public SingCotBackend {
     const std::string prompt = fill_template(templates_["validate"], {{"song_emotion", std::string(emotion_name(song_))},
                                                                       {"lines", lines},
                                                                       {"subtitles", subs_json(subs).dump()}});
-    const std::string answer = ask(prompt, rec);
-    std::vector<Finding> out;
-    auto j = extract_json_object(answer);
-    if (!j) return out;  // an unreadable judgement does not veto subtitles the rules accept
-    const double score = (*j).contains("score") && (*j)["score"].is_number() ? (*j)["score"].get<double>() : 1.0;
-    const bool pass = (*j).contains("pass") && (*j)["pass"].is_boolean() ? (*j)["pass"].get<bool>() : score >= 0.8;
-    if (j->contains("problems") && (*j)["problems"].is_array()) {
-      for (const auto& p : (*j)["problems"]) {
-        const int n = p.contains("line") && p["line"].is_number_integer() ? p["line"].get<int>() : 0;
-        out.push_back({"judge", parse_region(p.value("region", std::string())),
-                       n >= 1 && n <= static_cast<int>(in.lines.size()) ? n - 1 : -1, !pass, p.value("problem", std::string("unspecified"))});
-      }
-    }
-    if (!pass && out.empty()) out.push_back({"judge", std::nullopt, -1, true, fmt::format("the validator scored the subtitles {:.2f}", score)});
-    return out;
+    return read_judge_answer(ask(prompt, rec), in);
   }
 
  private:

@@ -33,6 +33,8 @@ void parse_event_text(std::string_view text, MotionSubtitle* sub, const std::str
   rest = trim(rest);
   if (!rest.empty() && rest.front() == ':') rest = trim(rest.substr(1));
   if (rest.empty()) fail(source, line, "missing motion description after region '" + std::string(region) + "'");
+  // Written back as SRT, a description holding "-->" would read as a time line.
+  if (rest.find("-->") != std::string_view::npos) fail(source, line, "a motion description cannot contain '-->' (one event per line)");
   sub->region = *r;
   sub->description = std::string(rest);
 }

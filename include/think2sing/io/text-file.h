@@ -15,6 +15,10 @@ inline constexpr std::size_t kMaxTextFileBytes = 64u << 20;  // 64 MiB
 // Byte offset of the first invalid UTF-8 sequence, or nullopt when `text` is valid UTF-8.
 std::optional<std::size_t> find_invalid_utf8(std::string_view text);
 
+// At most `max_bytes` of `bytes` as valid UTF-8, for messages quoting foreign text (an HTTP body, a
+// model's answer): cut at a code point boundary, each invalid byte replaced by '?'.
+std::string utf8_excerpt(std::string_view bytes, std::size_t max_bytes);
+
 // Reads a text file whole. Throws InputError when missing, unreadable, larger than
 // `max_bytes`, or not UTF-8 (the message names the line and column of the bad byte).
 // A UTF-8 byte-order mark is removed.

@@ -17,6 +17,14 @@ std::filesystem::path default_prompts_dir();
 // Fills {{name}} placeholders of a template (unknown names are left as they are).
 std::string fill_template(std::string text, const std::vector<std::pair<std::string, std::string>>& values);
 
+// Readers of the model's answers to steps 2/3 ({"subtitles": [...]}), 1 ({"song_emotion", "lines"})
+// and 4's judgement ({"score", "pass", "problems"}). Tolerant of anything (any text, any JSON): an
+// entry that cannot be used becomes a finding (step 2/3), keeps the lexicon's label (step 1), or is
+// ignored (step 4); they never throw for the answer's content.
+Draft read_subtitles_answer(const std::string& answer, const SingCotInput& in);
+EmotionResult read_emotion_answer(const std::string& answer, const SingCotInput& in);
+std::vector<Finding> read_judge_answer(const std::string& answer, const SingCotInput& in);
+
 // `client` must outlive the backend. Throws InputError when a template is missing.
 std::unique_ptr<SingCotBackend> make_llm_reasoner(LlmClient& client, const std::filesystem::path& prompts_dir = default_prompts_dir());
 
