@@ -35,6 +35,18 @@ TEST(TextFile, Utf8Validator) {
   EXPECT_EQ(find_invalid_utf8("x\xE2\x82"), 1u);                            // truncated
 }
 
+TEST(TextFile, Utf8ExcerptCutsAtCodePointsAndReplacesBadBytes) {
+  const std::string e_acute = "\xc3\xa9";
+  EXPECT_EQ(utf8_excerpt("abc", 10), "abc");
+  EXPECT_EQ(utf8_excerpt("abc" + e_acute, 4), "abc");  // never half a character
+  EXPECT_EQ(utf8_excerpt("abc" + e_acute, 5), "abc" + e_acute);
+  EXPECT_EQ(utf8_excerpt("a\xff\xfe" + e_acute + "b", 100), "a??" + e_acute + "b");
+  EXPECT_EQ(utf8_excerpt(std::string("\0x\xc3", 3), 100), std::string("\0x?", 3));
+  const std::string cut = utf8_excerpt(std::string(119, 'a') + e_acute + e_acute, 120);
+  EXPECT_EQ(cut, std::string(119, 'a'));
+  EXPECT_FALSE(find_invalid_utf8(utf8_excerpt("\xf0\x9f\x98\x80\xf0\x9f", 7)).has_value());
+}
+
 TEST(TextFile, SplitLinesHandlesAllEndings) {
   auto lines = split_lines("a\r\nb\nc\rd");
   ASSERT_EQ(lines.size(), 4u);
