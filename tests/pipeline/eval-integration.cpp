@@ -10,10 +10,15 @@ namespace t2s {
 namespace {
 namespace fs = std::filesystem;
 
+// Three synthetic songs of another seed than the default model's corpus, made once per binary.
+fs::path eval_corpus(std::string* error) {
+  return test::shared_test_data(
+      "eval-corpus", {"synth --songs 3 --seed 41 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, error);
+}
+
 TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {
   std::string error;
-  const fs::path root = test::shared_test_data(
-      "eval-corpus", {"synth --songs 3 --seed 41 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
+  const fs::path root = eval_corpus(&error);
   ASSERT_TRUE(error.empty()) << error;
   const fs::path out = test::scratch_dir("eval-command");
   auto r = test::run_think2sing("eval '" + (root / "data").string() + "' --split train -o '" + out.string() + "'");
@@ -43,8 +48,7 @@ TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {
 // as it was trained; the missing ones are listed in metrics.json and named in a warning.
 TEST(EvalCommand, BaselinesAllAddsTheBundlesBaselines) {
   std::string error;
-  const fs::path root = test::shared_test_data(
-      "eval-corpus", {"synth --songs 3 --seed 41 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
+  const fs::path root = eval_corpus(&error);
   ASSERT_TRUE(error.empty()) << error;
   const auto bundle = find_default_model();
   ASSERT_TRUE(bundle.has_value());
@@ -74,8 +78,7 @@ TEST(EvalCommand, BaselinesAllAddsTheBundlesBaselines) {
 // back to the offline reasoner, and metrics.json says how many did.
 TEST(EvalCommand, LlmRowFallsBackOfflineWhenTheEndpointIsDown) {
   std::string error;
-  const fs::path root = test::shared_test_data(
-      "eval-corpus", {"synth --songs 3 --seed 41 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
+  const fs::path root = eval_corpus(&error);
   ASSERT_TRUE(error.empty()) << error;
   const fs::path out = test::scratch_dir("eval-llm");
   auto r = test::run_command("THINK2SING_LLM_CACHE='" + (out / "cache.sqlite").string() + "' " + T2S_BINARY + " eval '" +
