@@ -19,6 +19,7 @@
 #include "think2sing/reasoning/sing-cot.h"
 #include "think2sing/report/svg-chart.h"
 #include "think2sing/retrieval/agra-index.h"
+#include "think2sing/train/training-data.h"
 
 namespace t2s {
 namespace fs = std::filesystem;
@@ -124,14 +125,6 @@ std::string conditioning_name(const ModelConfig& c) {
   return c.variant == ModelVariant::kLyricsSub ? ", lyric lines" : ", GT subtitles";
 }
 
-// lyrics-sub's conditioning (train/training-data.cpp): every region's subtitle is the lyric line.
-std::vector<MotionSubtitle> lyrics_as_subtitles(const ClipRecord& rec) {
-  std::vector<MotionSubtitle> out;
-  for (const LineRecord& line : rec.lines)
-    for (Region r : kAllRegions) out.push_back({line.start, line.end, r, line.text, 0});
-  return out;
-}
-
 }  // namespace
 
 std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::string& title) {
@@ -234,7 +227,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       llm_fallbacks += llm_reasoned.backend != llm_backend->name();
       generated.push_back({generator.generate(features, llm_reasoned.subtitles, g), &llm_reasoned.subtitles});
     }
-    const std::vector<MotionSubtitle> lyric_subtitles = lyrics_as_subtitles(rec);
+    const std::vector<MotionSubtitle> lyric_subtitles = lyric_line_subtitles(rec);
     for (const auto& [name, e] : extras) {
       const auto& conditioning = e.config().variant == ModelVariant::kLyricsSub ? lyric_subtitles : rec.subtitles;
       generated.push_back({e.generate(features, conditioning, g), &rec.subtitles});

@@ -21,6 +21,13 @@ std::uint64_t step_seed(std::uint64_t seed, std::int64_t step) {
   return z ^ (z >> 31);
 }
 
+std::vector<MotionSubtitle> lyric_line_subtitles(const ClipRecord& record) {
+  std::vector<MotionSubtitle> out;
+  for (const LineRecord& line : record.lines)
+    for (Region r : kAllRegions) out.push_back({line.start, line.end, r, line.text, 0});
+  return out;
+}
+
 std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const std::string& split, ModelVariant variant) {
   std::vector<TrainingClip> out;
   for (const std::string& name : dataset_clips(data_dir, split)) {
@@ -51,10 +58,7 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
       std::copy_n(m.jaw_pose.data() + k * 3, 3, c.motion.data() + k * M + E);
     }
     if (variant == ModelVariant::kLyricsSub) {
-      // the lyric line replaces the subtitle text of every region over the line's interval
-      ClipRecord rec = read_clip_record(dir / "record.json");
-      for (const LineRecord& line : rec.lines)
-        for (Region r : kAllRegions) c.subtitles.push_back({line.start, line.end, r, line.text, 0});
+      c.subtitles = lyric_line_subtitles(read_clip_record(dir / "record.json"));
     } else if (variant != ModelVariant::kNoSub && variant != ModelVariant::kRegression) {
       c.subtitles = load_motion_subtitles(dir / "subtitles.srt");
     }

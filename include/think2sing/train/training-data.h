@@ -27,6 +27,12 @@ struct TrainingClip {
   std::vector<MotionSubtitle> subtitles;  // the GT subtitles, or the lyric lines (lyrics-sub), or none (no-sub)
 };
 
+struct ClipRecord;
+
+// The lyrics-sub variant's conditioning, in training and at evaluation: every region's subtitle is
+// the lyric line, over the line's interval.
+std::vector<MotionSubtitle> lyric_line_subtitles(const ClipRecord& record);
+
 // Loads the clips of `split` ("train" / "test"); the subtitles follow `variant`. Frame counts of the
 // clip's files are cut to the shortest. Throws InputError for missing/inconsistent files.
 std::vector<TrainingClip> load_training_clips(const std::filesystem::path& data_dir, const std::string& split,
