@@ -1,9 +1,9 @@
 #include "think2sing/dataset/clip-record.h"
 
 #include <cstdint>
-#include <limits>
 
 #include "think2sing/core/error.h"
+#include "think2sing/io/json-integer.h"
 #include "think2sing/io/text-file.h"
 
 namespace t2s {
@@ -15,18 +15,11 @@ std::optional<double> opt_from(const nlohmann::json& j, const char* key) {
   return j[key].get<double>();
 }
 
-// An integer member that fits T: nlohmann's get<int>() of 1e30 is undefined behaviour, and a
-// record is a file on disk that anything may have written.
+// An integer member that fits T: a record is a file on disk that anything may have written.
 template <typename T>
 T integer_at(const nlohmann::json& j, const char* key, const std::string& source) {
   const auto& v = j.at(key);
-  constexpr auto lo = static_cast<std::int64_t>(std::numeric_limits<T>::min());
-  constexpr auto hi = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
-  if (v.is_number_unsigned() && v.get<std::uint64_t>() <= hi) return static_cast<T>(v.get<std::uint64_t>());
-  if (v.is_number_integer() && !v.is_number_unsigned()) {
-    const auto x = v.get<std::int64_t>();
-    if (x >= lo && (x < 0 || static_cast<std::uint64_t>(x) <= hi)) return static_cast<T>(x);
-  }
+  if (auto x = json_integer<T>(v)) return *x;
   throw InputError(source, std::string("malformed clip record: '") + key + "' must be an integer in range, got " + v.dump());
 }
 

@@ -7,6 +7,7 @@
 
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
+#include "think2sing/io/json-integer.h"
 #include <fstream>
 #include <iterator>
 
@@ -73,6 +74,13 @@ CheckpointFile read_checkpoint_file(const std::filesystem::path& path) {
     throw InputError(path.string(), std::string("checkpoint header: ") + e.what());
   }
   return f;
+}
+
+int checkpoint_header_int(const CheckpointFile& file, const std::string& key, const std::filesystem::path& path) {
+  const nlohmann::json::json_pointer at(key);
+  if (!file.header.contains(at)) throw InputError(path.string(), "checkpoint header: " + key + " is missing");
+  if (auto x = json_integer<int>(file.header.at(at))) return *x;
+  throw InputError(path.string(), "checkpoint header: " + key + " must be an integer in int's range, got " + file.header.at(at).dump());
 }
 
 }  // namespace t2s

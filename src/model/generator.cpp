@@ -51,8 +51,8 @@ Generator Generator::load(const std::filesystem::path& path, const std::string& 
     impl->stats = norm_stats_from_json(h.at("norm"));
     impl->tokenizer = SubtitleTokenizer(h.at("vocabulary").get<std::vector<std::string>>(), impl->config.hash_buckets);
     impl->expression_names = h.at("expression_names").get<std::vector<std::string>>();
-    impl->window = h.at("train").at("window").get<int>();
-    impl->step = h.at("step").get<int>();
+    impl->window = checkpoint_header_int(f, "/train/window", path);
+    impl->step = checkpoint_header_int(f, "/step", path);
     impl->header = h;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), std::string("checkpoint header: ") + e.what());

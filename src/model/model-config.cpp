@@ -1,10 +1,10 @@
 #include "think2sing/model/model-config.h"
 
 #include <cstdint>
-#include <limits>
 #include <optional>
 
 #include "think2sing/core/error.h"
+#include "think2sing/io/json-integer.h"
 
 namespace t2s {
 
@@ -70,16 +70,13 @@ nlohmann::json model_config_json(const ModelConfig& c) {
 }
 
 namespace {
-// An integer member in int range. nlohmann's get<int>() of 1e30 or of an out-of-range integer is
-// undefined behaviour; a checkpoint header is untrusted input.
+// An integer member in int range; a checkpoint header is untrusted input.
 int int_field(const nlohmann::json& j, const char* key, std::optional<int> fallback = std::nullopt) {
   if (fallback && !j.contains(key)) return *fallback;
   const auto& v = j.at(key);
   if (!v.is_number_integer()) throw UserError(std::string("model config: '") + key + "' must be an integer, got " + v.dump());
-  if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())
-                             : (v.get<std::int64_t>() < std::numeric_limits<int>::min() || v.get<std::int64_t>() > std::numeric_limits<int>::max()))
-    throw UserError(std::string("model config: '") + key + "' is out of range: " + v.dump());
-  return static_cast<int>(v.get<std::int64_t>());
+  if (auto x = json_integer<int>(v)) return *x;
+  throw UserError(std::string("model config: '") + key + "' is out of range: " + v.dump());
 }
 }  // namespace
 

@@ -281,7 +281,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
       config = model_config_from_json(h.at("config"));
       stats = norm_stats_from_json(h.at("norm"));
       words = h.at("vocabulary").get<std::vector<std::string>>();
-      step0 = h.at("step").get<int>();
+      step0 = checkpoint_header_int(resumed, "/step", ckpt);
       auto w = h.at("adaptive_weights").get<std::vector<double>>();
       if (w.size() != 6) throw UserError("checkpoint: adaptive_weights must have 6 values");
       std::copy(w.begin(), w.end(), lambda);

@@ -559,6 +559,8 @@ std::vector<Case> cases() {
   }, "checkpoint header");
   ckpt("checkpoint-header-missing-config", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header.erase("config"); }); }, "checkpoint header");
   ckpt("checkpoint-header-wrong-types", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["vocabulary"] = 42; f.header["step"] = "many"; }); }, "checkpoint header");
+  ckpt("checkpoint-step-1e30", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["step"] = 1e30; }); }, "/step must be an integer");
+  ckpt("checkpoint-window-beyond-int", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["train"]["window"] = 4294967296LL; }); }, "/train/window must be an integer");
   ckpt("checkpoint-not-a-generator", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["kind"] = "something-else"; }); }, "not a generator checkpoint");
   ckpt("checkpoint-absurd-config", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["config"]["num_expressions"] = 2000000000; }); }, "do not match");
   ckpt("checkpoint-negative-window", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["train"]["window"] = -1; }); }, "window");

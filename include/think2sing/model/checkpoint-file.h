@@ -25,4 +25,8 @@ void write_checkpoint_file(const std::filesystem::path& path, const CheckpointFi
 // ("not a think2sing checkpoint", "truncated", "corrupt (checksum mismatch)", "format version N").
 CheckpointFile read_checkpoint_file(const std::filesystem::path& path);
 
+// header[key] (a JSON pointer such as "/train/window") as an int; InputError naming the file when
+// it is missing, not an integer or out of int's range (a header is untrusted input).
+int checkpoint_header_int(const CheckpointFile& file, const std::string& key, const std::filesystem::path& path);
+
 }  // namespace t2s
