@@ -8,7 +8,9 @@
 #endif
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstdlib>
+#include <mutex>
 #include <thread>
 
 #include "think2sing/core/error.h"
@@ -64,6 +66,36 @@ std::size_t json_depth(std::string_view s) {
   }
   return deepest;
 }
+
+#if defined(T2S_HAVE_HTTP_CLIENT)
+// Shuts the client's socket down when `deadline` passes before the request ends. The callbacks
+// bound the body; this bounds the status line and headers too, which a server can trickle one
+// byte at a time forever without tripping the per-read timeout.
+class DeadlineWatchdog {
+ public:
+  DeadlineWatchdog(httplib::Client& client, std::chrono::steady_clock::time_point deadline)
+      : thread_([this, &client, deadline] {
+          std::unique_lock<std::mutex> lock(mutex_);
+          if (!done_cv_.wait_until(lock, deadline, [this] { return done_; })) client.stop();
+        }) {}
+  ~DeadlineWatchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    done_cv_.notify_one();
+    thread_.join();
+  }
+  DeadlineWatchdog(const DeadlineWatchdog&) = delete;
+  DeadlineWatchdog& operator=(const DeadlineWatchdog&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable done_cv_;
+  bool done_ = false;
+  std::thread thread_;  // last: it starts once the members it uses exist
+};
+#endif
 
 }  // namespace
 
@@ -187,7 +219,10 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
       return clock::now() < deadline;
     };
     req.progress = [&](std::uint64_t, std::uint64_t) { return clock::now() < deadline; };
-    auto res = client.send(req);
+    httplib::Result res = [&] {
+      DeadlineWatchdog watchdog(client, deadline);
+      return client.send(req);
+    }();
     if (res) res->body = std::move(answer);
     bool retry = false;
     if (!res && too_large) {

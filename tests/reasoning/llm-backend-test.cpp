@@ -1,11 +1,15 @@
 // The LLM backend of Sing-CoT against a scripted OpenAI-compatible server on 127.0.0.1 (real
 // sockets): a good answer passes round 1; a malformed answer, an unknown region and overlapping
 // events fail validation and the feedback of round 2 names the problem; timeouts and 500s are
-// retried and then fall back to the offline reasoner with a warning; a cached rerun sends nothing.
+// retried and then fall back to the offline reasoner with a warning; a cached rerun sends nothing;
+// headers trickled forever stop at the overall deadline.
 #include <gtest/gtest.h>
 
 #if defined(CPPHTTPLIB_OPENSSL_SUPPORT)
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -222,6 +226,68 @@ TEST(LlmBackend, CachedRerunSendsNoRequest) {
   EXPECT_EQ(static_cast<std::size_t>(client->cache_hits()), sent);
   EXPECT_EQ(write_motion_subtitles(first.subtitles), write_motion_subtitles(second.subtitles));
   EXPECT_EQ(first.passed_round, second.passed_round);
+}
+
+// A raw TCP server that answers the status line at once, then one header byte every 50 ms,
+// forever: no single read ever waits long enough to time out.
+class HeaderTrickleServer {
+ public:
+  HeaderTrickleServer() {
+    listener_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof addr;
+    if (listener_ < 0 || ::bind(listener_, reinterpret_cast<sockaddr*>(&addr), len) != 0 || ::listen(listener_, 4) != 0 ||
+        ::getsockname(listener_, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
+      throw std::runtime_error("cannot listen on 127.0.0.1");
+    port_ = ntohs(addr.sin_port);
+    thread_ = std::thread([this] {
+      const int conn = ::accept(listener_, nullptr, nullptr);
+      if (conn < 0) return;
+      const std::string status = "HTTP/1.1 200 OK\r\n";
+      bool open = ::send(conn, status.data(), status.size(), MSG_NOSIGNAL) > 0;
+      const std::string header = "X-Slow: a\r\n";
+      for (std::size_t i = 0; open && !stopping_; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        open = ::send(conn, &header[i % header.size()], 1, MSG_NOSIGNAL) > 0;
+      }
+      ::close(conn);
+    });
+  }
+  ~HeaderTrickleServer() {
+    stopping_ = true;
+    ::shutdown(listener_, SHUT_RDWR);  // wakes an accept that never got a connection
+    thread_.join();
+    ::close(listener_);
+  }
+  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/v1"; }
+
+ private:
+  int listener_ = -1;
+  int port_ = 0;
+  std::atomic<bool> stopping_{false};
+  std::thread thread_;
+};
+
+TEST(LlmBackend, HeadersTrickledForeverStopAtTheOverallDeadline) {
+  HeaderTrickleServer server;
+  LlmConfig c;
+  c.url = server.url();
+  c.model = "m";
+  c.request_timeout_s = 30.0;  // never trips: a byte arrives every 50 ms
+  c.deadline_s = 1.0;
+  c.max_retries = 0;
+  LlmClient client(c);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    client.chat({{"user", "hello"}});
+    FAIL() << "a never-ending answer was accepted";
+  } catch (const BackendUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot reach"), std::string::npos) << e.what();
+  }
+  // Unbounded before the watchdog; the request's own timeout (30 s) is far off.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
 TEST(LlmBackend, BadUrlIsAUserError) {
