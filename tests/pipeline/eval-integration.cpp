@@ -1,7 +1,11 @@
 // `think2sing eval` on a small synthetic dataset with the embedded default model.
 #include <gtest/gtest.h>
 
+#include <httplib.h>
 #include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <thread>
 
 #include "think2sing/model/model-bundle.h"
 #include "test-support.h"
@@ -93,6 +97,51 @@ TEST(EvalCommand, LlmRowFallsBackOfflineWhenTheEndpointIsDown) {
   EXPECT_EQ(report.at("llm").at("offline_fallbacks").get<std::size_t>(), report.at("clips").size());
   // the fallback reasons offline, so the row equals the offline row
   EXPECT_DOUBLE_EQ(rows[3].at("metrics").at("lve_mm").get<double>(), rows[2].at("metrics").at("lve_mm").get<double>());
+}
+
+// --llm-url against a live OpenAI-compatible endpoint (a scripted one: no real model is reachable
+// here): every song is reasoned by the LLM backend, none falls back, and the row is its own.
+TEST(EvalCommand, LlmRowUsesTheAnswersOfALiveEndpoint) {
+  std::string error;
+  const fs::path root = eval_corpus(&error);
+  ASSERT_TRUE(error.empty()) << error;
+  std::atomic<int> requests{0};
+  httplib::Server server;
+  server.Post("/v1/chat/completions", [&](const httplib::Request& req, httplib::Response& res) {
+    ++requests;
+    const std::string user = nlohmann::json::parse(req.body)["messages"].back()["content"].get<std::string>();
+    const std::string step = user.substr(0, user.find('\n'));
+    std::string content;
+    if (step.find("Lyrics2Emo") != std::string::npos) {
+      content = R"({"song_emotion": "tender", "lines": [{"line": 1, "emotion": "tender"}]})";
+    } else if (step.find("Validation") != std::string::npos) {
+      content = R"({"score": 0.9, "pass": true, "problems": []})";
+    } else {  // the same events for every song: the head sways through line 1, the eyes close at its start
+      content = R"({"subtitles": [{"line": 1, "region": "neck", "start": 0.0, "end": 30.0, "description": "The head sways to the rhythm"},
+                                  {"line": 1, "region": "eyes", "start": 0.0, "end": 1.0, "description": "The eyes close."}]})";
+    }
+    const nlohmann::json answer = {{"choices", {{{"index", 0}, {"message", {{"role", "assistant"}, {"content", content}}}}}}};
+    res.set_content(answer.dump(), "application/json");
+  });
+  const int port = server.bind_to_any_port("127.0.0.1");
+  std::thread listener([&] { server.listen_after_bind(); });
+  while (!server.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const fs::path out = test::scratch_dir("eval-llm-live");
+  auto r = test::run_command("THINK2SING_LLM_CACHE='" + (out / "cache.sqlite").string() + "' " + T2S_BINARY + " eval '" +
+                             (root / "data").string() + "' --split train --llm-url http://127.0.0.1:" + std::to_string(port) +
+                             "/v1 --llm-model scripted -o '" + out.string() + "'");
+  server.stop();
+  listener.join();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = nlohmann::json::parse(test::read_file(out / "metrics.json"));
+  const auto& rows = report.at("rows");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[3].at("name"), "Think2Sing, Sing-CoT subtitles (LLM scripted)");
+  EXPECT_EQ(report.at("llm").at("offline_fallbacks").get<int>(), 0) << r.output;
+  // at least the four steps per song
+  EXPECT_GE(requests.load(), 4 * static_cast<int>(report.at("clips").size()));
+  // other subtitles, other motion: the LLM row is not the offline row
+  EXPECT_NE(rows[3].at("metrics").at("lve_mm").get<double>(), rows[2].at("metrics").at("lve_mm").get<double>());
 }
 
 }  // namespace
