@@ -15,52 +15,25 @@ option(THINK2SING_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 
-# ---- dependencies (all from Debian packages, see scripts/setup.sh) ----
-find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(fmt REQUIRED)
+# ---- dependencies (all from Debian packages, see scripts/setup.sh) and the stages ----
+include(cmake/t2s-common.cmake)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(nlohmann_json REQUIRED)
 find_package(Torch REQUIRED)
-find_package(Eigen3 REQUIRED)
-find_package(SQLite3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
-pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
-pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale libswresample)
 
-# ---- the library: one folder per pipeline stage under src/ ----
-# Sources that need libtorch live in folders listed in T2S_TORCH_STAGES and are
-# built into a separate library so that the rest compiles fast.
-set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval retrieval reasoning export)
-set(T2S_TORCH_STAGES runtime model train pipeline server)
+# ---- the library: one folder per pipeline stage under src/ (T2S_STAGES, T2S_TORCH_STAGES) ----
 # Development aid: leave stages out of a build (e.g. one being rewritten): -DT2S_EXCLUDE_STAGES=audio
 set(T2S_EXCLUDE_STAGES "" CACHE STRING "Stages (src/ and tests/ folders) to leave out of this build")
 list(REMOVE_ITEM T2S_STAGES ${T2S_EXCLUDE_STAGES})
-
-set(T2S_SOURCES)
-foreach(stage ${T2S_STAGES})
-  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
-  list(APPEND T2S_SOURCES ${stage_sources})
-endforeach()
+t2s_stage_sources(T2S_SOURCES ${T2S_STAGES})
 
 add_library(think2sing_lib STATIC ${T2S_SOURCES})
 target_include_directories(think2sing_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(think2sing_lib PUBLIC
   THINK2SING_VERSION="${PROJECT_VERSION}"
   THINK2SING_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(think2sing_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
-  PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F Eigen3::Eigen SQLite::SQLite3
-  PkgConfig::HTTPLIB PkgConfig::LIBAV)
+target_link_libraries(think2sing_lib PUBLIC ${T2S_DEPENDENCIES})
 
-set(T2S_TORCH_SOURCES)
-foreach(stage ${T2S_TORCH_STAGES})
-  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
-  list(APPEND T2S_TORCH_SOURCES ${stage_sources})
-endforeach()
+t2s_stage_sources(T2S_TORCH_SOURCES ${T2S_TORCH_STAGES})
 add_library(think2sing_torch STATIC ${T2S_TORCH_SOURCES})
 target_link_libraries(think2sing_torch PUBLIC think2sing_lib ${TORCH_LIBRARIES})
 

@@ -13,37 +13,19 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
-get_filename_component(T2S_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-
-find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(fmt REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(Eigen3 REQUIRED)
-find_package(SQLite3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
-pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
-pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/t2s-common.cmake)
 
 set(T2S_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 # The torch-free stages the parsers reach, plus the torch-free checkpoint container.
 set(T2S_FUZZ_STAGES core io lyrics subtitles motion audio head annotate dataset retrieval reasoning)
-set(sources ${T2S_ROOT}/src/model/checkpoint-file.cpp ${T2S_ROOT}/src/model/model-config.cpp)
-foreach(stage ${T2S_FUZZ_STAGES})
-  file(GLOB stage_sources CONFIGURE_DEPENDS ${T2S_ROOT}/src/${stage}/*.cpp)
-  list(APPEND sources ${stage_sources})
-endforeach()
+t2s_stage_sources(sources ${T2S_FUZZ_STAGES})
+list(APPEND sources ${T2S_ROOT}/src/model/checkpoint-file.cpp ${T2S_ROOT}/src/model/model-config.cpp)
 add_library(t2s_fuzz_lib STATIC ${sources})
 target_include_directories(t2s_fuzz_lib PUBLIC ${T2S_ROOT}/include)
 target_compile_definitions(t2s_fuzz_lib PUBLIC THINK2SING_VERSION="fuzz" THINK2SING_SOURCE_DIR="${T2S_ROOT}")
 target_compile_options(t2s_fuzz_lib PUBLIC ${T2S_SANITIZE} -fsanitize=fuzzer-no-link)
-target_link_libraries(t2s_fuzz_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
-  PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F Eigen3::Eigen SQLite::SQLite3
-  PkgConfig::HTTPLIB)
+target_link_libraries(t2s_fuzz_lib PUBLIC ${T2S_DEPENDENCIES})
 
 # tests/fuzz/<name>-fuzz.cpp -> <name>-fuzz, seeds in tests/fuzz/corpus/<name>/
 file(GLOB targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*-fuzz.cpp)

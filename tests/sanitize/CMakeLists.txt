@@ -1,7 +1,7 @@
 # ASan + UBSan build of the unit tests of the torch-free stages (issue 11; docs/RELIABILITY.md):
 # `make test-sanitize` configures it into build-sanitize/ and runs every test_<stage> it makes.
-# libtorch is not built with the sanitizers, so the stages that need it (T2S_TORCH_STAGES of the
-# top-level CMakeLists.txt) and their tests are left out. Tests that run the real binary use the
+# libtorch is not built with the sanitizers, so the stages that need it (T2S_TORCH_STAGES,
+# cmake/t2s-common.cmake) and their tests are left out. Tests that run the real binary use the
 # normal build's (T2S_BINARY).
 cmake_minimum_required(VERSION 3.25)
 project(think2sing_sanitize LANGUAGES C CXX)
@@ -10,41 +10,20 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-get_filename_component(T2S_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/t2s-common.cmake)
 set(T2S_BINARY ${T2S_ROOT}/build/bin/think2sing CACHE FILEPATH "The normal build's think2sing, for tests that run it")
-
-find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(fmt REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(Eigen3 REQUIRED)
-find_package(SQLite3 REQUIRED)
 find_package(GTest REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
-pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
-pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale libswresample)
 
 set(T2S_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 add_compile_options(${T2S_SANITIZE} -Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 add_link_options(-fsanitize=address,undefined)
 
-# The torch-free stages: keep in step with T2S_STAGES of the top-level CMakeLists.txt.
-set(T2S_STAGES core io lyrics subtitles motion audio head render intensity annotate synth dataset report eval retrieval reasoning export)
-set(sources)
-foreach(stage ${T2S_STAGES})
-  file(GLOB stage_sources CONFIGURE_DEPENDS ${T2S_ROOT}/src/${stage}/*.cpp)
-  list(APPEND sources ${stage_sources})
-endforeach()
+# The torch-free stages (T2S_STAGES, cmake/t2s-common.cmake).
+t2s_stage_sources(sources ${T2S_STAGES})
 add_library(t2s_san_lib STATIC ${sources})
 target_include_directories(t2s_san_lib PUBLIC ${T2S_ROOT}/include)
 target_compile_definitions(t2s_san_lib PUBLIC THINK2SING_VERSION="sanitize" THINK2SING_SOURCE_DIR="${T2S_ROOT}")
-target_link_libraries(t2s_san_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
-  PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F Eigen3::Eigen SQLite::SQLite3
-  PkgConfig::HTTPLIB PkgConfig::LIBAV)
+target_link_libraries(t2s_san_lib PUBLIC ${T2S_DEPENDENCIES})
 
 set(T2S_TEST_WORK ${CMAKE_BINARY_DIR}/test-work)
 file(MAKE_DIRECTORY ${T2S_TEST_WORK})
