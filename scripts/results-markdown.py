@@ -76,6 +76,43 @@ if reg and cot and reg["lve_mm"] < cot["lve_mm"]:
         f"{reg['adherence']['mean_f1'] if reg.get('adherence') else float('nan'):.3f} vs "
         f"{cot['adherence']['mean_f1'] if cot.get('adherence') else float('nan'):.3f}). The paper compares on real singing "
         "(SingMoSub), which we cannot reproduce here.")
+
+
+def f1(m):
+    return m["adherence"]["mean_f1"] if m.get("adherence") and m["adherence"].get("mean_f1") is not None else float("nan")
+
+
+variant_why = {
+    "direct-flame": "the same diffusion model without the intensity proxy: it generates FLAME-layout parameters "
+                    "directly, conditioned on the same GT subtitles",
+    "lyrics-sub": "the same diffusion model conditioned on the lyric lines instead of motion subtitles",
+}
+learnt = {n: m for n, m in rows.items() if not n.startswith("mean GT")}
+liveliest = min(learnt, key=lambda n: learnt[n]["freeze_rate_percent"]) if learnt else None
+for name, why in variant_why.items():
+    m = others[name]
+    if not (m and cot and gt):
+        continue
+    beaten = [label for metric, label in (("lve_mm", "LVE"), ("fve_mm", "FVE"), ("snd", "SND")) if m[metric] <= cot[metric]]
+    if not beaten:
+        continue
+    text = (f"- **{name} beats full (Sing-CoT subtitles) on {', '.join(beaten)}** (LVE {m['lve_mm']:.2f} vs {cot['lve_mm']:.2f} mm, "
+            f"FVE {m['fve_mm']:.3f} vs {cot['fve_mm']:.3f}, SND {m['snd']:.4f} vs {cot['snd']:.4f}); {name} is {why}. ")
+    if m["freeze_rate_percent"] > cot["freeze_rate_percent"]:
+        text += (f"It moves less: Freeze {m['freeze_rate_percent']:.1f} % vs {cot['freeze_rate_percent']:.1f} % "
+                 f"(GT {m['gt_freeze_rate_percent']:.1f} %), FDD {m['fdd_paper']:.1f} vs {cot['fdd_paper']:.1f} (0 = the GT's "
+                 "upper-face dynamics). Likely reason: per-frame vertex errors reward damped motion (nearer the conditional "
+                 "mean) over lively motion that is not frame-synchronous with this performer")
+        if liveliest and liveliest.startswith("Think2Sing, "):
+            text += f"; the liveliest learnt row is the full model's ({liveliest}), which these metrics do not credit"
+        text += ". "
+    text += f"Its adherence to the GT subtitles: {f1(m):.3f}, full with the same subtitles {f1(gt):.3f}"
+    if name == "direct-flame":
+        if f1(m) > f1(gt):
+            text += " (so here the intensity proxy does not help the model follow the subtitles)"
+        text += (". Not measured: how much the Intensity2Motion mapping itself costs the full model (an oracle row, GT "
+                 "intensities through the mapper, would say)")
+    reasons.append(text + ".")
 if gt and cot and gt["lve_mm"] > cot["lve_mm"]:
     reasons.append(
         f"- **GT subtitles vs Sing-CoT subtitles on LVE** ({gt['lve_mm']:.3f} vs {cot['lve_mm']:.3f} mm): a difference "
