@@ -68,15 +68,19 @@ std::size_t json_depth(std::string_view s) {
 }
 
 #if defined(T2S_HAVE_HTTP_CLIENT)
-// Shuts the client's socket down when `deadline` passes before the request ends. The callbacks
+// Shuts the client's socket down when `deadline` passes before the request ends, and again every
+// 50 ms until it does (a stop() that lands before the socket exists cancels nothing). The callbacks
 // bound the body; this bounds the status line and headers too, which a server can trickle one
 // byte at a time forever without tripping the per-read timeout.
 class DeadlineWatchdog {
  public:
   DeadlineWatchdog(httplib::Client& client, std::chrono::steady_clock::time_point deadline)
-      : thread_([this, &client, deadline] {
+      : thread_([this, &client, deadline]() mutable {
           std::unique_lock<std::mutex> lock(mutex_);
-          if (!done_cv_.wait_until(lock, deadline, [this] { return done_; })) client.stop();
+          while (!done_cv_.wait_until(lock, deadline, [this] { return done_; })) {
+            client.stop();
+            deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+          }
         }) {}
   ~DeadlineWatchdog() {
     {
