@@ -52,7 +52,8 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
                   "Baselines to evaluate too: all = the model's NAME-regression/-direct-flame/-lyrics-sub.t2s beside it "
                   "(each trained on the same split); none (mean GT is always a row)")
       ->check(CLI::IsMember({"none", "all"}));
-  cmd->add_option("--split", o->split, "Dataset split")->check(CLI::IsMember({"train", "test"}));
+  cmd->add_option("--split", o->split, "Dataset split (all: every clip, e.g. of a corpus the model never saw)")
+      ->check(CLI::IsMember({"train", "test", "all"}));
   add_seed_option(cmd, &o->seed);
   add_llm_options(cmd, &o->llm);
   add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md, index.html)");

@@ -152,8 +152,9 @@ std::vector<std::string> dataset_clips(const std::filesystem::path& data_dir, co
   if (!std::filesystem::exists(path)) throw InputError(path.string(), "no such file (run 'think2sing dataset build' first)");
   Database db(path, false);
   std::vector<std::string> names;
-  auto st = db.prepare("SELECT name FROM clips WHERE split = ? ORDER BY name");
-  st.bind(1, split);
+  auto st = split == "all" ? db.prepare("SELECT name FROM clips ORDER BY name")
+                            : db.prepare("SELECT name FROM clips WHERE split = ? ORDER BY name");
+  if (split != "all") st.bind(1, split);
   while (st.step()) names.push_back(st.column_text(0));
   return names;
 }

@@ -43,11 +43,9 @@ struct Query {
 
 std::vector<Query> split_queries(const fs::path& data_dir, const std::string& split, const AgraIndex& index) {
   std::vector<Query> out;
-  for (const std::string& s : split == "all" ? std::vector<std::string>{"train", "test"} : std::vector<std::string>{split}) {
-    for (const auto& name : dataset_clips(data_dir, s)) {
-      const ClipRecord rec = read_clip_record(data_dir / "clips" / name / "record.json");
-      out.push_back({clip_query(rec, index.thresholds()), rec.subtitles, rec.song_id});
-    }
+  for (const auto& name : dataset_clips(data_dir, split)) {
+    const ClipRecord rec = read_clip_record(data_dir / "clips" / name / "record.json");
+    out.push_back({clip_query(rec, index.thresholds()), rec.subtitles, rec.song_id});
   }
   if (out.empty()) throw InputError(data_dir.string(), fmt::format("the dataset has no clip in split '{}'", split));
   return out;

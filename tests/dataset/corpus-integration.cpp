@@ -117,6 +117,17 @@ TEST_F(Corpus, TheAudioReallyIsSung) {
   EXPECT_GT(lines, 50);
 }
 
+// "all" is every clip of the index once, in name order: the train and test splits together.
+TEST_F(Corpus, SplitAllListsTrainAndTestClipsOnce) {
+  auto expected = dataset_clips(root / "data", "train");
+  const auto test = dataset_clips(root / "data", "test");
+  ASSERT_FALSE(expected.empty());
+  ASSERT_FALSE(test.empty());
+  expected.insert(expected.end(), test.begin(), test.end());
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(dataset_clips(root / "data", "all"), expected);
+}
+
 TEST_F(Corpus, LyricEmotionDrivesTheFaceAndHeadFollowsTheBeat) {
   auto head = load_head_model("t2s-head-v1");
   const auto& names = head->expression_names();

@@ -33,7 +33,7 @@ void write_dataset_index(const std::filesystem::path& data_dir, std::vector<Clip
 // Reads every clip record under data_dir/clips (sorted by name).
 std::vector<ClipRecord> read_clip_records(const std::filesystem::path& data_dir);
 
-// The clips of a split as listed in the index: names in order.
+// The clips of a split ("train", "test", or "all" for every clip) as listed in the index: names in order.
 std::vector<std::string> dataset_clips(const std::filesystem::path& data_dir, const std::string& split);
 
 }  // namespace t2s
