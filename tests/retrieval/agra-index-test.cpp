@@ -59,7 +59,7 @@ TEST(AgraIndex, StoresEventsRelativeToTheLine) {
   AgraIndex index(dir);
   EXPECT_EQ(index.size(), 3u);
   EXPECT_EQ(index.thresholds().source, "global");
-  AgraQuery q{1.0, 3.0, "quiet river", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kAngry};
+  AgraQuery q{1.0, 3.0, "quiet river", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kAngry, ""};
   auto r = index.query(q, RetrievalMode::kAgra, 1);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].text, "quiet river flowing");
@@ -76,7 +76,7 @@ TEST(AgraIndex, ScoreCombinesBm25LevelsAndEmotion) {
   const fs::path dir = make_dataset();
   build_agra_index(dir);
   AgraIndex index(dir);
-  AgraQuery q{0.0, 2.0, "fire burns tonight", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kAngry};
+  AgraQuery q{0.0, 2.0, "fire burns tonight", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kAngry, ""};
   // agra with the default weights (level 0.5, emotion 0.25): A = 1 + 0.5 + 0.25, B = 1 + 0 + 0, C = 0 + 0.5 + 0.25.
   auto agra = index.query(q, RetrievalMode::kAgra, 5);
   ASSERT_EQ(agra.size(), 3u);
@@ -114,7 +114,7 @@ TEST(AgraIndex, EachRegionRanksWithItsOwnWeights) {
   AgraIndex index(dir);
   EXPECT_FALSE(index.tuned());
   EXPECT_EQ(index.weights(), AgraWeights{});
-  AgraQuery q{0.0, 2.0, "fire burns tonight", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kSad};
+  AgraQuery q{0.0, 2.0, "fire burns tonight", Level::kHigh, Level::kHigh, Level::kHigh, Emotion::kSad, ""};
   // Eyebrows weigh pitch heavily, the mouth only the lyric: per region, A (lyric + levels) is
   // first; second is C (levels, no lyric) for the eyebrows but B (lyric, sad) for the mouth.
   AgraWeights w = AgraWeights::uniform(0.0, 0.0);
@@ -139,9 +139,9 @@ TEST(AgraIndex, EachRegionRanksWithItsOwnWeights) {
   // Duration similarity: 1 for equal lengths, 0 at a factor of 2.
   w = AgraWeights::uniform(0.0, 0.0);
   for (auto& rw : w.regions) rw.duration = 1.0;
-  auto same = index.query({0.0, 2.0, "quiet", std::nullopt, std::nullopt, std::nullopt, std::nullopt}, RetrievalMode::kAgra, 3, w);
+  auto same = index.query({0.0, 2.0, "quiet", std::nullopt, std::nullopt, std::nullopt, std::nullopt, ""}, RetrievalMode::kAgra, 3, w);
   for (const auto& e : same) EXPECT_NEAR(e.duration_similarity, 1.0, 1e-9);
-  auto twice = index.query({0.0, 4.0, "quiet", std::nullopt, std::nullopt, std::nullopt, std::nullopt}, RetrievalMode::kAgra, 3, w);
+  auto twice = index.query({0.0, 4.0, "quiet", std::nullopt, std::nullopt, std::nullopt, std::nullopt, ""}, RetrievalMode::kAgra, 3, w);
   for (const auto& e : twice) EXPECT_NEAR(e.duration_similarity, 0.0, 1e-9);
 
   // Leaving a song out removes its lines from every mode.
@@ -171,7 +171,7 @@ TEST(AgraIndex, ExemplarsAreTimeWarpedOntoTheQueryLine) {
   const fs::path dir = make_dataset();
   build_agra_index(dir);
   AgraIndex index(dir);
-  auto r = index.query({20.0, 24.0, "river", Level::kHigh, Level::kHigh, Level::kHigh, std::nullopt}, RetrievalMode::kLyrics, 1);
+  auto r = index.query({20.0, 24.0, "river", Level::kHigh, Level::kHigh, Level::kHigh, std::nullopt, ""}, RetrievalMode::kLyrics, 1);
   ASSERT_EQ(r.size(), 1u);
   ASSERT_EQ(r[0].events.size(), 2u);
   EXPECT_DOUBLE_EQ(r[0].events[0].start, 21.0);  // 0.5 s of a 2 s line -> 1 s of a 4 s line
