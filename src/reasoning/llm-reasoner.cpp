@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <cstdint>
 #include <cstdlib>
 #include <map>
 
 #include "think2sing/annotate/vocabulary.h"
+#include "think2sing/io/json-integer.h"
 #include "think2sing/io/text-file.h"
 #include "think2sing/reasoning/emotion-lexicon.h"
 
@@ -49,9 +49,8 @@ std::string string_field(const nlohmann::json& j, const char* key, std::string f
 int line_field(const nlohmann::json& j) {
   if (!j.is_object()) return 0;
   const auto it = j.find("line");
-  if (it == j.end() || !it->is_number_integer()) return 0;
-  const auto n = it->get<std::int64_t>();
-  return n >= 1 && n <= 1'000'000 ? static_cast<int>(n) : 0;
+  const auto n = it == j.end() ? std::nullopt : json_integer<int>(*it);
+  return n && *n >= 1 && *n <= 1'000'000 ? *n : 0;
 }
 
 }  // namespace

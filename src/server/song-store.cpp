@@ -10,6 +10,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/io/json-integer.h"
 #include "think2sing/io/text-file.h"
 #include "think2sing/pipeline/animate-job.h"
 
@@ -344,7 +345,9 @@ void SongStore::load_existing() {
         if (!fs::is_regular_file(job)) continue;
         const json j = json::parse(read_text_file(job, kMaxSongJsonBytes));
         Run r;
-        r.number = j.at("run").get<int>();
+        const auto number = json_integer<int>(j.at("run"));
+        if (!number) throw UserError(job.string() + ": 'run' must be an integer, got " + j.at("run").dump());
+        r.number = *number;
         if (run_entry.path().filename() != std::to_string(r.number)) continue;
         r.kind = j.value("kind", "animate");
         r.state = parse_state(j.value("state", "failed")).value_or(RunState::kFailed);
