@@ -28,6 +28,7 @@ void run_eval(const EvalOptions& o) {
   r.model = o.model;
   r.seed = o.seed;
   r.output_dir = o.output;
+  r.threads = worker_threads();
   for (const std::string& c : o.compare) {
     const auto eq = c.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())

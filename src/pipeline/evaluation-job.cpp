@@ -3,6 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #include "think2sing/audio/acoustic-descriptors.h"
 #include "think2sing/audio/frame-features.h"
@@ -184,19 +189,18 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   add_row("mean GT (static)", 0);
   add_row("Think2Sing, GT subtitles", generator.parameters());
   add_row("Think2Sing, Sing-CoT subtitles (offline)", generator.parameters());
-  std::unique_ptr<LlmClient> llm_client;
-  std::unique_ptr<SingCotBackend> llm_backend;
-  int llm_fallbacks = 0;
-  if (q.llm) {
-    llm_client = std::make_unique<LlmClient>(*q.llm);
-    llm_backend = make_llm_reasoner(*llm_client);
-    add_row("Think2Sing, Sing-CoT subtitles (LLM " + q.llm->model + ")", generator.parameters());
-  }
+  if (q.llm) add_row("Think2Sing, Sing-CoT subtitles (LLM " + q.llm->model + ")", generator.parameters());
   for (const auto& [name, g] : extras) add_row(name + conditioning_name(g.config()), g.parameters());
-  MotionFeatureMoments gt_moments(E);
 
-  GenerateOptions g;
-  g.seed = q.seed;
+  // Clips are evaluated in parallel (`q.threads` workers, each with its own reasoners and index
+  // connection; the generators are shared, read-only), and their results are folded in clip order,
+  // so the report does not depend on the number of workers.
+  struct ClipResult {
+    std::vector<MetricSet> pairs;                // one per row
+    std::vector<MotionFeatureMoments> moments;   // one per row
+    std::unique_ptr<MotionFeatureMoments> gt;
+    bool llm_fell_back = false;
+  };
   struct FirstClip {
     std::string name;
     MotionSequence gt, generated;
@@ -204,8 +208,9 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     std::vector<MotionSubtitle> subtitles;
     std::vector<double> beats;
   } first;
-  auto backend = make_offline_reasoner();
-  for (std::size_t c = 0; c < clips.size(); ++c) {
+  GenerateOptions g;
+  g.seed = q.seed;
+  auto evaluate_clip = [&](std::size_t c, const AgraIndex& idx, SingCotBackend& offline, SingCotBackend* llm) {
     const fs::path dir = q.data_dir / "clips" / clips[c];
     const ClipRecord rec = read_clip_record(dir / "record.json");
     const MotionSequence gt = read_motion(dir / "motion.npz");
@@ -213,18 +218,20 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       throw UserError("eval: clip '" + clips[c] + "' is on head '" + gt.head_model + "', the model on '" +
                       generator.head_model() + "'");
     const FrameFeatures features = read_frame_features(dir / "features.t2sf");
-    gt_moments.add(gt);
+    ClipResult result;
+    result.gt = std::make_unique<MotionFeatureMoments>(E);
+    result.gt->add(gt);
     SingCotOptions cot;
-    const SingCotResult reasoned = run_sing_cot(clip_query(rec, index.thresholds()), &index, *backend, cot);
+    const SingCotResult reasoned = run_sing_cot(clip_query(rec, idx.thresholds()), &idx, offline, cot);
 
     std::vector<std::pair<MotionSequence, const std::vector<MotionSubtitle>*>> generated;
     generated.push_back({mean_gt_sequence(gt), nullptr});
     generated.push_back({generator.generate(features, rec.subtitles, g), &rec.subtitles});
     generated.push_back({generator.generate(features, reasoned.subtitles, g), &reasoned.subtitles});
     SingCotResult llm_reasoned;
-    if (llm_backend) {
-      llm_reasoned = run_sing_cot(clip_query(rec, index.thresholds()), &index, *llm_backend, cot);
-      llm_fallbacks += llm_reasoned.backend != llm_backend->name();
+    if (llm) {
+      llm_reasoned = run_sing_cot(clip_query(rec, idx.thresholds()), &idx, *llm, cot);
+      result.llm_fell_back = llm_reasoned.backend != llm->name();
       generated.push_back({generator.generate(features, llm_reasoned.subtitles, g), &llm_reasoned.subtitles});
     }
     const std::vector<MotionSubtitle> lyric_subtitles = lyric_line_subtitles(rec);
@@ -240,10 +247,60 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       inputs.subtitles = generated[r].second ? generated[r].second : &rec.subtitles;
       EvaluationOptions options;
       options.references = r == 0;  // the GT's own values once per clip
-      rows[r].pairs.push_back(evaluate_pair(*head, gt, generated[r].first, inputs, options));
-      rows[r].generated->add(generated[r].first);
+      result.pairs.push_back(evaluate_pair(*head, gt, generated[r].first, inputs, options));
+      result.moments.emplace_back(E).add(generated[r].first);
     }
-    progress(static_cast<std::int64_t>(c + 1), static_cast<std::int64_t>(clips.size()), clips[c]);
+    return result;
+  };
+
+  std::vector<std::optional<ClipResult>> results(clips.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
+  std::mutex mutex;
+  auto worker = [&](bool report) {
+    try {
+      // per worker: the index's SQLite connection (the calling thread's is the one opened above)
+      // and the reasoners (the LLM client's HTTP connection and cache) are not shared
+      std::optional<AgraIndex> own_index;
+      const AgraIndex& idx = report ? index : own_index.emplace(bundle.index);
+      auto offline = make_offline_reasoner();
+      std::unique_ptr<LlmClient> client;
+      std::unique_ptr<SingCotBackend> llm;
+      if (q.llm) {
+        client = std::make_unique<LlmClient>(*q.llm);
+        llm = make_llm_reasoner(*client);
+      }
+      for (std::size_t c; !failed && (c = next++) < clips.size();) {
+        results[c] = evaluate_clip(c, idx, *offline, llm.get());
+        const std::size_t d = ++done;
+        if (report) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(clips.size()), clips[c]);
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      failed = true;
+    }
+  };
+  const int threads = q.threads > 0 ? q.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), clips.size());
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(worker, false);
+  worker(true);  // progress is reported from the calling thread only
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  progress(static_cast<std::int64_t>(clips.size()), static_cast<std::int64_t>(clips.size()), "done");
+
+  MotionFeatureMoments gt_moments(E);
+  int llm_fallbacks = 0;
+  for (auto& result : results) {
+    gt_moments.merge(*result->gt);
+    llm_fallbacks += result->llm_fell_back;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      rows[r].pairs.push_back(std::move(result->pairs[r]));
+      rows[r].generated->merge(result->moments[r]);
+    }
+    result.reset();
   }
 
   std::vector<EvaluationRow> out;

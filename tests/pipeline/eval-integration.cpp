@@ -4,7 +4,9 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 #include "think2sing/model/model-bundle.h"
@@ -46,6 +48,42 @@ TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {
   EXPECT_NE(html.find("<svg"), std::string::npos);
   for (const char* region : {"eyebrows", "eyes", "mouth", "neck"}) EXPECT_NE(html.find(region), std::string::npos) << region;
 
+}
+
+// Clips are evaluated by parallel workers (--threads) and folded in clip order: one worker and two
+// give the same report. (Not bit for bit: --threads also sets libtorch's intra-op threads, which
+// changes the rounding of its sums, ~1e-8 relative here.)
+TEST(EvalCommand, ParallelClipsGiveTheReportOfOneWorker) {
+  std::string error;
+  const fs::path root = eval_corpus(&error);
+  ASSERT_TRUE(error.empty()) << error;
+  const fs::path out = test::scratch_dir("eval-threads");
+  nlohmann::json reports[2];
+  for (int threads : {1, 2}) {
+    const fs::path dir = out / std::to_string(threads);
+    auto r = test::run_think2sing("--threads " + std::to_string(threads) + " eval '" + (root / "data").string() +
+                                  "' --split all -o '" + dir.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    reports[threads - 1] = nlohmann::json::parse(test::read_file(dir / "metrics.json"));
+  }
+  const auto& one = reports[0];
+  const auto& two = reports[1];
+  ASSERT_GE(one.at("clips").size(), 2u);
+  EXPECT_EQ(one.at("clips"), two.at("clips"));
+  ASSERT_EQ(one.at("rows").size(), two.at("rows").size());
+  for (std::size_t i = 0; i < one.at("rows").size(); ++i) {
+    const auto& a = one["rows"][i];
+    const auto& b = two["rows"][i];
+    EXPECT_EQ(a.at("name"), b.at("name"));
+    for (const auto& [key, value] : a.at("metrics").items()) {
+      if (!value.is_number()) {
+        EXPECT_EQ(value, b["metrics"].at(key)) << a["name"] << " " << key;
+        continue;
+      }
+      const double x = value.get<double>(), y = b["metrics"].at(key).get<double>();
+      EXPECT_NEAR(x, y, 1e-6 * std::max(1.0, std::abs(x))) << a["name"] << " " << key;
+    }
+  }
 }
 
 // --baselines all: a row for every baseline beside the model (NAME-<variant>.t2s), each conditioned

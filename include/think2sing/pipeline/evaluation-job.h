@@ -40,6 +40,7 @@ struct EvaluationRequest {
   std::optional<LlmConfig> llm;  // also a row with Sing-CoT subtitles from this LLM (offline fallback per song)
   std::uint64_t seed = 0;
   std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html
+  int threads = 0;  // clips evaluated at once (0 = one per core); the report does not depend on it
 };
 
 struct EvaluationRow {
@@ -48,7 +49,8 @@ struct EvaluationRow {
   MetricSummary summary;
 };
 
-// Runs every row over the split and writes the report files atomically. Progress: clips.
+// Runs every row over the split and writes the report files atomically. Progress: clips (from the
+// calling thread).
 std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& request, const Progress& progress = {});
 
 // The paper's column layout: | method | LVE | FVE | Freeze | FID_fm | FID_dfm | SND | FDD | BA | params | ...
