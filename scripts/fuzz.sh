@@ -5,6 +5,9 @@
 # which is left in BUILD/findings/<target>/ (crash-*, leak-*, timeout-*, oom-*).
 #
 #   scripts/fuzz.sh BUILD SECONDS TARGET...     e.g. scripts/fuzz.sh build-fuzz 30 lrc srt npz
+#
+# For long runs keep the machine otherwise idle: -timeout=10 takes a stall of the whole machine (seen
+# during a relink of the main binary) for a hang in the target (docs/RELIABILITY.md).
 set -uo pipefail
 build="${1:?usage: fuzz.sh BUILD SECONDS TARGET...}"
 seconds="${2:?usage: fuzz.sh BUILD SECONDS TARGET...}"
