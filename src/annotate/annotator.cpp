@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <atomic>
-#include <thread>
+#include <cmath>
 
 #include <nlohmann/json.hpp>
 
 #include "event-detectors.h"
 #include "think2sing/annotate/face-signals.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/motion/rotation.h"
 
 namespace t2s {
@@ -42,28 +42,24 @@ FrameMeasures measure_frames(const HeadModel& head, const MotionSequence& m, con
   FrameMeasures out;
   out.landmarks.resize(n * kNumLandmarks * 3);
   std::vector<float> brow_pos(n * brows.size() * 3), mouth_pos(n * mouth.size() * 3);
-  const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-  std::atomic<std::size_t> next{0}, done{0};
+  const int workers = std::min(resolve_worker_count(0), 8);
+  std::vector<std::vector<float>> verts(static_cast<std::size_t>(workers), std::vector<float>(head.num_vertices() * 3));
+  std::atomic<std::size_t> done{0};
   constexpr std::size_t kChunk = 64;
-  auto work = [&](bool report) {
-    std::vector<float> verts(head.num_vertices() * 3);
-    for (std::size_t c; (c = next.fetch_add(kChunk)) < n;) {
-      for (std::size_t t = c; t < std::min(n, c + kChunk); ++t) {
-        HeadPose pose;
-        std::copy_n(&m.jaw_pose[3 * t], 3, pose.jaw.begin());
-        head.vertices(pose, e ? &m.expression[t * e] : nullptr, e, nullptr, 0, verts.data());
-        head.landmarks68(verts.data(), &out.landmarks[t * kNumLandmarks * 3]);
-        for (std::size_t k = 0; k < brows.size(); ++k) std::copy_n(&verts[3 * brows[k]], 3, &brow_pos[(t * brows.size() + k) * 3]);
-        for (std::size_t k = 0; k < mouth.size(); ++k) std::copy_n(&verts[3 * mouth[k]], 3, &mouth_pos[(t * mouth.size() + k) * 3]);
-      }
-      std::size_t d = done.fetch_add(std::min(kChunk, n - c)) + std::min(kChunk, n - c);
-      if (report) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(n), "evaluating head");
+  parallel_for((n + kChunk - 1) / kChunk, workers, [&](std::size_t chunk, int worker) {
+    const std::size_t c = chunk * kChunk, end = std::min(n, c + kChunk);
+    float* v = verts[static_cast<std::size_t>(worker)].data();
+    for (std::size_t t = c; t < end; ++t) {
+      HeadPose pose;
+      std::copy_n(&m.jaw_pose[3 * t], 3, pose.jaw.begin());
+      head.vertices(pose, e ? &m.expression[t * e] : nullptr, e, nullptr, 0, v);
+      head.landmarks68(v, &out.landmarks[t * kNumLandmarks * 3]);
+      for (std::size_t k = 0; k < brows.size(); ++k) std::copy_n(&v[3 * brows[k]], 3, &brow_pos[(t * brows.size() + k) * 3]);
+      for (std::size_t k = 0; k < mouth.size(); ++k) std::copy_n(&v[3 * mouth[k]], 3, &mouth_pos[(t * mouth.size() + k) * 3]);
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work, false);
-  work(true);  // progress is reported from the calling thread only
-  for (auto& th : pool) th.join();
+    const std::size_t d = done.fetch_add(end - c) + (end - c);
+    if (worker == 0) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(n), "evaluating head");
+  });
   progress(static_cast<std::int64_t>(n), static_cast<std::int64_t>(n), "evaluating head");
   auto velocity = [n](const std::vector<float>& pos, std::size_t count) {
     std::vector<float> v(n, 0.0f);

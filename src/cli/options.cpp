@@ -1,8 +1,8 @@
 #include "options.h"
 
-#include <algorithm>
 #include <cstdlib>
-#include <thread>
+
+#include "think2sing/core/parallel.h"
 
 namespace t2s::cli {
 
@@ -11,10 +11,7 @@ UiSettings& ui_settings() {
   return settings;
 }
 
-int worker_threads() {
-  int t = ui_settings().threads > 0 ? ui_settings().threads : static_cast<int>(std::thread::hardware_concurrency());
-  return std::max(1, t);
-}
+int worker_threads() { return resolve_worker_count(ui_settings().threads); }
 
 CLI::Option* add_output_option(CLI::App* app, std::string* value, const std::string& what, bool required) {
   auto* opt = app->add_option("-o,--output", *value, "Output " + what);

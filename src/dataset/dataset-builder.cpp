@@ -4,7 +4,6 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +12,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
 #include "think2sing/head/head-model.h"
@@ -180,43 +180,36 @@ DatasetBuildSummary build_dataset(const DatasetBuildOptions& o, const Progress& 
   fs::create_directories(o.output / "clips");
   DatasetBuildSummary summary;
   std::mutex mutex;
-  std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
-  auto worker = [&](bool report) {
-    for (std::size_t i; (i = next.fetch_add(1)) < mine.size();) {
-      const auto& clip = mine[i];
-      const auto name = clip.filename().string();
-      const fs::path final_dir = o.output / "clips" / name;
-      bool skip = fs::exists(final_dir / "record.json");
-      if (!skip) {
-        const fs::path tmp = o.output / "clips" / ("." + name + ".tmp");
-        try {
-          fs::remove_all(tmp);
-          fs::create_directories(tmp);
-          process_clip(clip, tmp, o.head);
-          fs::remove_all(final_dir);
-          fs::rename(tmp, final_dir);
-        } catch (const std::exception& e) {
-          std::error_code ec;
-          fs::remove_all(tmp, ec);
-          std::lock_guard lock(mutex);
-          summary.failed.push_back(name + ": " + e.what());
-          log_warn("clip '{}' failed and is skipped: {}", name, e.what());
-          continue;
-        }
-      }
-      {
+  parallel_for(mine.size(), std::max(1, o.threads), [&](std::size_t i, int worker) {
+    const auto& clip = mine[i];
+    const auto name = clip.filename().string();
+    const fs::path final_dir = o.output / "clips" / name;
+    bool skip = fs::exists(final_dir / "record.json");
+    if (!skip) {
+      const fs::path tmp = o.output / "clips" / ("." + name + ".tmp");
+      try {
+        fs::remove_all(tmp);
+        fs::create_directories(tmp);
+        process_clip(clip, tmp, o.head);
+        fs::remove_all(final_dir);
+        fs::rename(tmp, final_dir);
+      } catch (const std::exception& e) {
+        std::error_code ec;
+        fs::remove_all(tmp, ec);
         std::lock_guard lock(mutex);
-        (skip ? summary.skipped : summary.processed) += 1;
+        summary.failed.push_back(name + ": " + e.what());
+        log_warn("clip '{}' failed and is skipped: {}", name, e.what());
+        return;
       }
-      int d = ++done;
-      if (report) progress(d, static_cast<std::int64_t>(mine.size()), name);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, o.threads); ++t) pool.emplace_back(worker, false);
-  worker(true);
-  for (auto& t : pool) t.join();
+    {
+      std::lock_guard lock(mutex);
+      (skip ? summary.skipped : summary.processed) += 1;
+    }
+    int d = ++done;
+    if (worker == 0) progress(d, static_cast<std::int64_t>(mine.size()), name);
+  });
   auto records = read_clip_records(o.output);
   summary.total_clips = static_cast<int>(records.size());
   write_dataset_index(o.output, std::move(records), o.split_seed);

@@ -3,14 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <exception>
-#include <mutex>
-#include <thread>
 #include <system_error>
+#include <vector>
 
 #include "motion-head-check.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/export/mesh-normals.h"
 
 namespace t2s {
@@ -38,43 +37,35 @@ void write_obj_sequence(const std::filesystem::path& dir, const MotionSequence& 
     fmt::format_to(std::back_inserter(faces), "f {0}//{0} {1}//{1} {2}//{2}\n", f[0] + 1, f[1] + 1, f[2] + 1);
   }
   progress(0, static_cast<std::int64_t>(frames), "obj");
-  const std::size_t workers = std::max(1u, std::thread::hardware_concurrency());
+  // Formatting and writing (each file is fsynced) dominate: one worker per core over each block.
+  const int workers = resolve_worker_count(0);
+  struct Scratch {
+    std::vector<float> normals;
+    fmt::memory_buffer text;
+  };
+  std::vector<Scratch> scratch(static_cast<std::size_t>(workers));
+  for (auto& s : scratch) s.normals.resize(v * 3);
   for (std::size_t b = 0; b < frames; b += kBlockFrames) {
     const std::size_t e = std::min(frames, b + kBlockFrames);
     const std::vector<float> verts = head.sequence_vertices(motion, {}, b, e);
-    // Formatting and writing (each file is fsynced) dominate: one worker per core over the block.
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto work = [&](std::size_t first) {
-      try {
-        std::vector<float> normals(v * 3);
-        fmt::memory_buffer text;
-        for (std::size_t t = first; t < e; t += workers) {
-          const float* p = verts.data() + (t - b) * v * 3;
-          vertex_normals(p, v, head.faces(), normals.data());
-          text.clear();
-          fmt::format_to(std::back_inserter(text), "# think2sing head {} frame {} t={:.6f} s\n", head.id(), t,
-                         static_cast<double>(t) / motion.fps);
-          for (std::size_t i = 0; i < v; ++i) {
-            fmt::format_to(std::back_inserter(text), "v {:.6f} {:.6f} {:.6f}\n", p[i * 3], p[i * 3 + 1], p[i * 3 + 2]);
-          }
-          for (std::size_t i = 0; i < v; ++i) {
-            fmt::format_to(std::back_inserter(text), "vn {:.5f} {:.5f} {:.5f}\n", normals[i * 3], normals[i * 3 + 1],
-                           normals[i * 3 + 2]);
-          }
-          text.append(faces.data(), faces.data() + faces.size());
-          write_file_atomic(dir / obj_frame_name(t), std::string_view(text.data(), text.size()));
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
+    parallel_for(e - b, workers, [&](std::size_t k, int worker) {
+      const std::size_t t = b + k;
+      auto& [normals, text] = scratch[static_cast<std::size_t>(worker)];
+      const float* p = verts.data() + k * v * 3;
+      vertex_normals(p, v, head.faces(), normals.data());
+      text.clear();
+      fmt::format_to(std::back_inserter(text), "# think2sing head {} frame {} t={:.6f} s\n", head.id(), t,
+                     static_cast<double>(t) / motion.fps);
+      for (std::size_t i = 0; i < v; ++i) {
+        fmt::format_to(std::back_inserter(text), "v {:.6f} {:.6f} {:.6f}\n", p[i * 3], p[i * 3 + 1], p[i * 3 + 2]);
       }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < std::min(workers, e - b); ++w) pool.emplace_back(work, b + w);
-    work(b);
-    for (auto& th : pool) th.join();
-    if (error) std::rethrow_exception(error);
+      for (std::size_t i = 0; i < v; ++i) {
+        fmt::format_to(std::back_inserter(text), "vn {:.5f} {:.5f} {:.5f}\n", normals[i * 3], normals[i * 3 + 1],
+                       normals[i * 3 + 2]);
+      }
+      text.append(faces.data(), faces.data() + faces.size());
+      write_file_atomic(dir / obj_frame_name(t), std::string_view(text.data(), text.size()));
+    });
     progress(static_cast<std::int64_t>(e), static_cast<std::int64_t>(frames), "obj");
   }
 }

@@ -1,13 +1,11 @@
 #include "think2sing/head/head-model.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include "think2sing/core/error.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/head/builtin-head.h"
 #include "think2sing/head/flame-loader.h"
 
@@ -28,29 +26,9 @@ void check_expressions(const HeadModel& head, const MotionSequence& motion) {
 template <typename Fn>
 void parallel_blocks(std::size_t frames, Fn fn) {
   const std::size_t tasks = (frames + kFramesPerTask - 1) / kFramesPerTask;
-  const std::size_t workers = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), tasks);
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    for (std::size_t t; (t = next.fetch_add(1)) < tasks;) {
-      try {
-        fn(t * kFramesPerTask, std::min(frames, (t + 1) * kFramesPerTask));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = tasks;
-      }
-    }
-  };
-  if (workers <= 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t i = 0; i < workers; ++i) pool.emplace_back(work);
-    for (auto& th : pool) th.join();
-  }
-  if (error) std::rethrow_exception(error);
+  parallel_for(tasks, resolve_worker_count(0), [&](std::size_t t, int) {
+    fn(t * kFramesPerTask, std::min(frames, (t + 1) * kFramesPerTask));
+  });
 }
 
 }  // namespace

@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
+#include <memory>
 #include <optional>
-#include <thread>
+#include <vector>
 
 #include "think2sing/audio/acoustic-descriptors.h"
 #include "think2sing/audio/frame-features.h"
@@ -15,6 +14,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
 #include "think2sing/head/head-model.h"
@@ -253,42 +253,33 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     return result;
   };
 
-  std::vector<std::optional<ClipResult>> results(clips.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr failure;
-  std::mutex mutex;
-  auto worker = [&](bool report) {
-    try {
-      // per worker: the index's SQLite connection (the calling thread's is the one opened above)
-      // and the reasoners (the LLM client's HTTP connection and cache) are not shared
-      std::optional<AgraIndex> own_index;
-      const AgraIndex& idx = report ? index : own_index.emplace(bundle.index);
-      auto offline = make_offline_reasoner();
-      std::unique_ptr<LlmClient> client;
-      std::unique_ptr<SingCotBackend> llm;
-      if (q.llm) {
-        client = std::make_unique<LlmClient>(*q.llm);
-        llm = make_llm_reasoner(*client);
-      }
-      for (std::size_t c; !failed && (c = next++) < clips.size();) {
-        results[c] = evaluate_clip(c, idx, *offline, llm.get());
-        const std::size_t d = ++done;
-        if (report) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(clips.size()), clips[c]);
-      }
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!failure) failure = std::current_exception();
-      failed = true;
-    }
+  // Per worker: the index's SQLite connection (worker 0, the calling thread, uses the one opened
+  // above) and the reasoners (the LLM client's HTTP connection and cache) are not shared.
+  struct WorkerState {
+    std::optional<AgraIndex> index;
+    std::unique_ptr<SingCotBackend> offline;
+    std::unique_ptr<LlmClient> client;
+    std::unique_ptr<SingCotBackend> llm;  // uses `client`, so declared after it
   };
-  const int threads = q.threads > 0 ? q.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), clips.size());
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(worker, false);
-  worker(true);  // progress is reported from the calling thread only
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  const int workers = resolve_worker_count(q.threads);
+  std::vector<WorkerState> states(static_cast<std::size_t>(workers));
+  std::vector<std::optional<ClipResult>> results(clips.size());
+  std::atomic<std::size_t> done{0};
+  parallel_for(clips.size(), workers, [&](std::size_t c, int worker) {
+    WorkerState& s = states[static_cast<std::size_t>(worker)];
+    if (!s.offline) {
+      if (worker != 0) s.index.emplace(bundle.index);
+      s.offline = make_offline_reasoner();
+      if (q.llm) {
+        s.client = std::make_unique<LlmClient>(*q.llm);
+        s.llm = make_llm_reasoner(*s.client);
+      }
+    }
+    results[c] = evaluate_clip(c, worker == 0 ? index : *s.index, *s.offline, s.llm.get());
+    const std::size_t d = ++done;
+    if (worker == 0) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(clips.size()), clips[c]);
+  });
+  states.clear();
   progress(static_cast<std::int64_t>(clips.size()), static_cast<std::int64_t>(clips.size()), "done");
 
   MotionFeatureMoments gt_moments(E);

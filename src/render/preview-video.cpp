@@ -12,6 +12,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/head/linear-head-model.h"
 #include "think2sing/render/caption-font.h"
 #include "think2sing/render/head-gallery.h"
@@ -241,7 +242,7 @@ void render_preview_video(const std::filesystem::path& out, const MotionSequence
   std::unique_ptr<AudioTrack> audio;
   if (!options.audio.empty()) audio = std::make_unique<AudioTrack>(options.audio);
   const std::int64_t total = preview_frame_count(motion, options.fps);
-  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = resolve_worker_count(options.threads);
 
   AtomicFile file(out);
   file.stream().close();  // libavformat writes the temporary file itself

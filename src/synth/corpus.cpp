@@ -7,12 +7,12 @@
 #include <mutex>
 #include <random>
 #include <set>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
+#include "think2sing/core/parallel.h"
 #include "think2sing/head/head-model.h"
 #include "think2sing/io/wav-file.h"
 #include "think2sing/motion/motion-file.h"
@@ -172,36 +172,21 @@ CorpusSummary synthesize_corpus(const CorpusOptions& o, const Progress& progress
   const auto lexicon = festival_pronunciations({words.begin(), words.end()});
 
   CorpusSummary summary;
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&](bool report) {
-    for (int i; (i = next.fetch_add(1)) < o.songs;) {
-      {
-        std::lock_guard lock(mutex);
-        if (failure) return;
-      }
-      try {
-        double seconds = 0.0;
-        bool skip = fs::exists(o.output / clip_name(i) / "meta.json");
-        if (!skip) write_clip(o, i, lexicon, singers, *head, &seconds);
-        std::lock_guard lock(mutex);
-        (skip ? summary.skipped : summary.written) += 1;
-        summary.seconds_of_audio += seconds;
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        return;
-      }
-      int d = ++done;
-      if (report) progress(d, o.songs, clip_name(i));
+  parallel_for(static_cast<std::size_t>(o.songs), std::max(1, o.threads), [&](std::size_t index, int worker) {
+    const int i = static_cast<int>(index);
+    double seconds = 0.0;
+    const bool skip = fs::exists(o.output / clip_name(i) / "meta.json");
+    if (!skip) write_clip(o, i, lexicon, singers, *head, &seconds);
+    {
+      std::lock_guard lock(mutex);
+      (skip ? summary.skipped : summary.written) += 1;
+      summary.seconds_of_audio += seconds;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, o.threads); ++t) pool.emplace_back(worker, false);
-  worker(true);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    const int d = ++done;
+    if (worker == 0) progress(d, o.songs, clip_name(i));
+  });
   progress(o.songs, o.songs, "done");
   return summary;
 }
