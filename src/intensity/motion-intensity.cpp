@@ -24,12 +24,10 @@ MotionIntensitySequence motion_intensity_from_landmarks(const std::vector<float>
                                                         const float* neutral, std::size_t begin, std::size_t end) {
   if (lm.size() != frames * kNumLandmarks * 3) throw InternalError("motion_intensity: landmark array has the wrong size");
   end = std::min(end, frames);
-  MotionIntensitySequence out;
-  out.frames = end > begin ? end - begin : 0;
-  out.values.assign(out.frames * kNumIntensityLandmarks, 0.0f);
+  const std::size_t n = end > begin ? end - begin : 0;
   const auto& sel = intensity_landmarks();
-  std::vector<float> amp(out.frames * kNumIntensityLandmarks);
-  for (std::size_t t = 0; t < out.frames; ++t) {
+  std::vector<float> amp(n * kNumIntensityLandmarks);
+  for (std::size_t t = 0; t < n; ++t) {
     const float* frame = &lm[(begin + t) * kNumLandmarks * 3];
     for (std::size_t k = 0; k < kNumIntensityLandmarks; ++k) {
       const float* p = frame + sel[k] * 3;
@@ -38,19 +36,26 @@ MotionIntensitySequence motion_intensity_from_landmarks(const std::vector<float>
       amp[t * kNumIntensityLandmarks + k] = std::sqrt(dx * dx + dy * dy + dz * dz);
     }
   }
+  return normalise_intensity(amp.data(), n);
+}
+
+MotionIntensitySequence normalise_intensity(const float* amplitude, std::size_t frames) {
+  MotionIntensitySequence out;
+  out.frames = frames;
+  out.values.assign(frames * kNumIntensityLandmarks, 0.0f);
   for (std::size_t k = 0; k < kNumIntensityLandmarks; ++k) {
     float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (std::size_t t = 0; t < out.frames; ++t) {
-      lo = std::min(lo, amp[t * kNumIntensityLandmarks + k]);
-      hi = std::max(hi, amp[t * kNumIntensityLandmarks + k]);
+    for (std::size_t t = 0; t < frames; ++t) {
+      lo = std::min(lo, amplitude[t * kNumIntensityLandmarks + k]);
+      hi = std::max(hi, amplitude[t * kNumIntensityLandmarks + k]);
     }
-    if (out.frames == 0) lo = hi = 0.0f;
+    if (frames == 0) lo = hi = 0.0f;
     out.min[k] = lo;
     out.max[k] = hi;
     const float range = hi - lo;
     if (!(range > 0.0f)) continue;  // constant amplitude: intensity 0
-    for (std::size_t t = 0; t < out.frames; ++t) {
-      out.values[t * kNumIntensityLandmarks + k] = 2.0f * (amp[t * kNumIntensityLandmarks + k] - lo) / range - 1.0f;
+    for (std::size_t t = 0; t < frames; ++t) {
+      out.values[t * kNumIntensityLandmarks + k] = 2.0f * (amplitude[t * kNumIntensityLandmarks + k] - lo) / range - 1.0f;
     }
   }
   return out;

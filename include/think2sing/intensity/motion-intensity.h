@@ -32,6 +32,9 @@ struct MotionIntensitySequence {
 MotionIntensitySequence motion_intensity_from_landmarks(const std::vector<float>& landmarks, std::size_t frames,
                                                         const float* neutral, std::size_t begin, std::size_t end);
 
+// From amplitudes dL [frames * 42] (metres): the window's intensities and min/max.
+MotionIntensitySequence normalise_intensity(const float* amplitude, std::size_t frames);
+
 // From motion: landmarks of `head` with global and neck pose zeroed, over the whole sequence.
 MotionIntensitySequence compute_motion_intensity(const HeadModel& head, const MotionSequence& motion);
 
