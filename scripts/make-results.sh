@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/RESULTS.md: the paper's tables for the embedded default model on the held-out
 # split of its own training corpus (the same synthetic corpus `make model` trains on; rebuilt here
-# when WORK_DIR lacks it): `think2sing eval --baselines all` (comparison + ablation rows) and
+# when WORK_DIR lacks it): `think2sing eval --baselines all --oracle` (comparison, ablation and Intensity2Motion oracle rows) and
 # `think2sing index eval` (AGRA / lyrics-only RAG / no retrieval), then checks the paper's orderings.
 #
 #   scripts/make-results.sh BINARY [WORK_DIR] [OUTPUT.md]      (the Makefile's `make results`)
@@ -21,7 +21,7 @@ if [ ! -f "$work/corpus/corpus.done" ]; then
 fi
 [ -f "$work/data/index.sqlite" ] || "$bin" dataset build "$work/corpus" -o "$work/data"
 eval_start=$(date +%s)
-"$bin" eval "$work/data" --baselines all -o "$work/results" > /dev/null
+"$bin" eval "$work/data" --baselines all --oracle -o "$work/results" > /dev/null
 eval_seconds=$(( $(date +%s) - eval_start ))
 "$bin" index eval "$work/data" --index "$models/think2sing-small.agra.sqlite" -o "$work/results/retrieval.md" > /dev/null
 /usr/bin/python3 "$root/scripts/results-markdown.py" "$work/results" "$eval_seconds" > "$out.tmp"

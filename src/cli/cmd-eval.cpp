@@ -13,6 +13,7 @@ struct EvalOptions {
   std::string model;
   std::vector<std::string> compare;
   std::string baselines = "none";
+  bool oracle = false;
   std::string split = "test";
   std::string output;
   std::uint64_t seed = 0;
@@ -22,6 +23,7 @@ struct EvalOptions {
 void run_eval(const EvalOptions& o) {
   EvaluationRequest r;
   r.baselines = o.baselines == "all";
+  r.oracle = o.oracle;
   r.llm = llm_config(o.llm);
   r.data_dir = o.data;
   r.split = o.split;
@@ -53,6 +55,9 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
                   "Baselines to evaluate too: all = the model's NAME-regression/-direct-flame/-lyrics-sub.t2s beside it "
                   "(each trained on the same split); none (mean GT is always a row)")
       ->check(CLI::IsMember({"none", "all"}));
+  cmd->add_flag("--oracle", o->oracle,
+                "Also the Intensity2Motion oracle rows: each clip's GT intensities through the model's mapper "
+                "(with the window's true min/max, and with the train mean that inference uses), neck from the GT");
   cmd->add_option("--split", o->split, "Dataset split (all: every clip, e.g. of a corpus the model never saw)")
       ->check(CLI::IsMember({"train", "test", "all"}));
   add_seed_option(cmd, &o->seed);

@@ -7,6 +7,7 @@
 #include "compute-device.h"
 #include "think2sing-net.h"
 #include "think2sing/core/error.h"
+#include "think2sing/intensity/motion-intensity.h"
 #include "think2sing/model/checkpoint-file.h"
 #include "think2sing/model/model-inputs.h"
 
@@ -95,6 +96,38 @@ void Generator::save_release(const std::filesystem::path& path) const {
   write_checkpoint_file(path, f);
 }
 
+namespace {
+
+// Weights [L, 1] of a window over the `ov` frames it shares with the one before: the raised cosine
+// (1 - cos(pi (i + 1) / (ov + 1))) / 2, flat at both ends so the joins add no velocity step; 1 after.
+torch::Tensor cross_fade_ramp(int L, int ov) {
+  auto ramp = torch::ones({L, 1});
+  if (ov > 0) {
+    auto u = torch::arange(1, ov + 1, torch::kFloat32).div(ov + 1).mul(M_PI);
+    ramp.narrow(0, 0, ov).copy_((1 - u.cos()).mul(0.5).unsqueeze(1));
+  }
+  return ramp;
+}
+
+// all [T, C] rows [s, s + L) <- cross-fade of themselves and `window` [L, C] by `ramp` [L, 1].
+void blend_window(torch::Tensor& all, int s, const torch::Tensor& ramp, const torch::Tensor& window) {
+  auto rows = all.narrow(0, s, window.size(0));
+  rows.copy_(rows * (1 - ramp) + window * ramp);
+}
+
+// Normalised motion [T, E + 3] (expression then jaw) -> out's expression and jaw pose.
+void denormalise_motion(const torch::Tensor& motion, const NormStats& stats, int E, MotionSequence& out) {
+  auto ma = motion.accessor<float, 2>();
+  for (std::int64_t f = 0; f < motion.size(0); ++f) {
+    const std::size_t u = static_cast<std::size_t>(f);
+    for (int j = 0; j < E; ++j) out.expression[u * E + j] = ma[f][j] * stats.motion_std[j] + stats.motion_mean[j];
+    for (int j = 0; j < 3; ++j)
+      out.jaw_pose[u * 3 + j] = ma[f][E + j] * stats.motion_std[E + j] + stats.motion_mean[E + j];
+  }
+}
+
+}  // namespace
+
 std::vector<int> window_starts(int frames, int window, int overlap) {
   std::vector<int> starts;
   if (frames <= 0) return starts;
@@ -148,29 +181,52 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
     } else {
       motion = x0.narrow(2, 3, M);
     }
-    x0 = x0.cpu();
-    motion = motion.cpu();
-    // Raised-cosine cross-fade over the shared frames: weight of this window
-    // (1 - cos(pi (i + 1) / (ov + 1))) / 2, flat at both ends so the joins add no velocity step.
-    auto ramp = torch::ones({L, 1});
-    if (ov > 0) {
-      auto u = torch::arange(1, ov + 1, torch::kFloat32).div(ov + 1).mul(M_PI);
-      ramp.narrow(0, 0, ov).copy_((1 - u.cos()).mul(0.5).unsqueeze(1));
-    }
-    auto xs = x_all.narrow(0, s, L), ms = m_all.narrow(0, s, L);
-    xs.copy_(xs * (1 - ramp) + x0[0] * ramp);
-    ms.copy_(ms * (1 - ramp) + motion[0] * ramp);
+    const torch::Tensor ramp = cross_fade_ramp(L, ov);
+    blend_window(x_all, s, ramp, x0.cpu()[0]);
+    blend_window(m_all, s, ramp, motion.cpu()[0]);
     progress(static_cast<std::size_t>(w + 1), starts.size(), "windows");
   }
   auto xa = x_all.accessor<float, 2>();
-  auto ma = m_all.accessor<float, 2>();
-  for (int f = 0; f < T; ++f) {
-    const std::size_t u = static_cast<std::size_t>(f);
-    for (int j = 0; j < 3; ++j) out.neck_pose[u * 3 + j] = xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j];
-    for (int j = 0; j < E; ++j) out.expression[u * E + j] = ma[f][j] * g.stats.motion_std[j] + g.stats.motion_mean[j];
+  for (int f = 0; f < T; ++f)
     for (int j = 0; j < 3; ++j)
-      out.jaw_pose[u * 3 + j] = ma[f][E + j] * g.stats.motion_std[E + j] + g.stats.motion_mean[E + j];
+      out.neck_pose[static_cast<std::size_t>(f) * 3 + j] = xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j];
+  denormalise_motion(m_all, g.stats, E, out);
+  return out;
+}
+
+MotionSequence Generator::map_intensities(const std::vector<float>& amplitude, double fps, IntensityRange range) const {
+  torch::NoGradGuard no_grad;
+  const Impl& g = *impl_;
+  const ModelConfig& c = g.config;
+  if (!c.uses_intensity())
+    throw UserError("the model '" + variant_name(c.variant) + "' predicts motion directly: it has no Intensity2Motion");
+  if (amplitude.size() % kIntensityDims) throw InternalError("map_intensities: amplitudes are not [T, 42]");
+  const int T = static_cast<int>(amplitude.size() / kIntensityDims);
+  const int E = c.num_expressions, M = E + 3;
+  MotionSequence out = MotionSequence::zeros(static_cast<std::size_t>(T), static_cast<std::size_t>(E),
+                                             static_cast<float>(fps), c.head_model);
+  out.expression_names = g.expression_names;
+  if (T == 0) return out;
+  const int L = std::min(g.window, T);
+  const std::vector<int> starts = window_starts(T, g.window, g.window / 4);
+  auto& net = const_cast<model::GeneratorNet&>(g.net);
+  auto m_all = torch::zeros({T, M});
+  for (std::size_t w = 0; w < starts.size(); ++w) {
+    const int s = starts[w];
+    const int ov = w == 0 ? 0 : starts[w - 1] + L - s;
+    MotionIntensitySequence win =
+        normalise_intensity(amplitude.data() + static_cast<std::size_t>(s) * kIntensityDims, static_cast<std::size_t>(L));
+    auto intensity = torch::from_blob(win.values.data(), {1, L, kIntensityDims}).clone().to(g.device);
+    std::vector<float> r = g.stats.range_mean;
+    if (range == IntensityRange::kWindow) {
+      std::copy(win.min.begin(), win.min.end(), r.begin());
+      std::copy(win.max.begin(), win.max.end(), r.begin() + kIntensityDims);
+    }
+    auto range_cm = torch::tensor(r).view({1, 2 * kIntensityDims}).to(g.device) * 100.0;
+    auto motion = net->i2m->forward(intensity, range_cm);  // [1, L, M] normalised
+    blend_window(m_all, s, cross_fade_ramp(L, ov), motion.cpu()[0]);
   }
+  denormalise_motion(m_all, g.stats, E, out);
   return out;
 }
 

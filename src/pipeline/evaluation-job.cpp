@@ -191,6 +191,14 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   add_row("Think2Sing, Sing-CoT subtitles (offline)", generator.parameters());
   if (q.llm) add_row("Think2Sing, Sing-CoT subtitles (LLM " + q.llm->model + ")", generator.parameters());
   for (const auto& [name, g] : extras) add_row(name + conditioning_name(g.config()), g.parameters());
+  if (q.oracle) {
+    if (!generator.config().uses_intensity())
+      throw UserError("eval --oracle: the model '" + bundle.model.string() + "' has no Intensity2Motion (variant " +
+                      variant_name(generator.config().variant) + ")");
+    // a diagnostic, not a model: no parameter count in the table
+    add_row("Intensity2Motion on GT intensities, window min/max (oracle)", 0);
+    add_row("Intensity2Motion on GT intensities, train mean min/max (oracle)", 0);
+  }
 
   // Clips are evaluated in parallel (`q.threads` workers, each with its own reasoners and index
   // connection; the generators are shared, read-only), and their results are folded in clip order,
@@ -238,6 +246,14 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     for (const auto& [name, e] : extras) {
       const auto& conditioning = e.config().variant == ModelVariant::kLyricsSub ? lyric_subtitles : rec.subtitles;
       generated.push_back({e.generate(features, conditioning, g), &rec.subtitles});
+    }
+    if (q.oracle) {
+      const std::vector<float> amplitude = read_clip_amplitude(dir);
+      for (IntensityRange range : {IntensityRange::kWindow, IntensityRange::kTrainMean}) {
+        MotionSequence m = generator.map_intensities(amplitude, gt.fps, range);
+        std::copy_n(gt.neck_pose.begin(), std::min(gt.neck_pose.size(), m.neck_pose.size()), m.neck_pose.begin());
+        generated.push_back({std::move(m), &rec.subtitles});
+      }
     }
     if (c == 0) first = {clips[c], gt, generated[1].first, features, rec.subtitles, rec.beats};
     for (std::size_t r = 0; r < rows.size(); ++r) {

@@ -7,6 +7,7 @@
 #include "think2sing/core/error.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
+#include "think2sing/intensity/motion-intensity.h"
 #include "think2sing/io/npz.h"
 #include "think2sing/motion/motion-file.h"
 
@@ -37,16 +38,12 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
     FrameFeatures f = read_frame_features(dir / "features.t2sf");
     c.fps = f.fps;
     c.audio = audio_channels(f);
-    auto npz = read_npz(dir / "intensity.npz");
-    auto it = npz.find("amplitude");
-    if (it == npz.end() || it->second.shape.size() != 2 || it->second.shape[1] != kIntensityDims)
-      throw InputError((dir / "intensity.npz").string(), "needs 'amplitude' float32 [T, 42]");
-    c.amplitude = it->second.to_float((dir / "intensity.npz").string());
+    c.amplitude = read_clip_amplitude(dir);
     MotionSequence m = read_motion(dir / "motion.npz");
     c.num_expressions = m.num_expressions;
     c.expression_names = m.expression_names;
     c.head_model = m.head_model;
-    const std::size_t T = std::min({f.frames(), it->second.shape[0], m.frames()});
+    const std::size_t T = std::min({f.frames(), c.amplitude.size() / kIntensityDims, m.frames()});
     c.frames = T;
     c.audio.resize(T * kAudioChannels);
     c.amplitude.resize(T * kIntensityDims);
@@ -69,21 +66,21 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
   return out;
 }
 
+std::vector<float> read_clip_amplitude(const std::filesystem::path& clip_dir) {
+  const auto file = clip_dir / "intensity.npz";
+  const auto npz = read_npz(file);
+  const auto it = npz.find("amplitude");
+  if (it == npz.end() || it->second.shape.size() != 2 || it->second.shape[1] != kIntensityDims)
+    throw InputError(file.string(), "needs 'amplitude' float32 [T, 42]");
+  return it->second.to_float(file.string());
+}
+
 void window_intensity(const TrainingClip& clip, int s, int L, float* values, float* min, float* max) {
-  for (std::size_t l = 0; l < kIntensityDims; ++l) {
-    float lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < L; ++i) {
-      const float v = clip.amplitude[(s + i) * kIntensityDims + l];
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    min[l] = lo;
-    max[l] = hi;
-    for (int i = 0; i < L; ++i) {
-      const float v = clip.amplitude[(s + i) * kIntensityDims + l];
-      values[i * kIntensityDims + l] = hi > lo ? 2.0f * (v - lo) / (hi - lo) - 1.0f : 0.0f;
-    }
-  }
+  const MotionIntensitySequence w =
+      normalise_intensity(clip.amplitude.data() + static_cast<std::size_t>(s) * kIntensityDims, static_cast<std::size_t>(L));
+  std::copy(w.values.begin(), w.values.end(), values);
+  std::copy(w.min.begin(), w.min.end(), min);
+  std::copy(w.max.begin(), w.max.end(), max);
 }
 
 NormStats compute_norm_stats(const std::vector<TrainingClip>& clips, int window) {

@@ -9,7 +9,12 @@
 #include <cmath>
 #include <thread>
 
+#include "think2sing/core/error.h"
+#include "think2sing/dataset/dataset-index.h"
+#include "think2sing/model/generator.h"
 #include "think2sing/model/model-bundle.h"
+#include "think2sing/motion/motion-file.h"
+#include "think2sing/train/training-data.h"
 #include "test-support.h"
 
 namespace t2s {
@@ -114,6 +119,76 @@ TEST(EvalCommand, BaselinesAllAddsTheBundlesBaselines) {
   }
   r = test::run_think2sing("eval '" + (root / "data").string() + "' --baselines some -o '" + (out / "x").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+// Pearson correlation of two equally long series.
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
+// Intensity2Motion alone on a clip's own GT intensities: every frame mapped, the neck left at zero,
+// the jaw following the performer's; the train-mean range gives other motion than the true one;
+// direct-flame has no mapper.
+TEST(OracleMapping, TheDefaultModelsMapperFollowsTheClipsOwnIntensities) {
+  std::string error;
+  const fs::path root = eval_corpus(&error);
+  ASSERT_TRUE(error.empty()) << error;
+  const auto bundle = find_default_model();
+  ASSERT_TRUE(bundle.has_value());
+  const Generator generator = Generator::load(bundle->model);
+  const fs::path clip = root / "data" / "clips" / dataset_clips(root / "data", "all").front();
+  const std::vector<float> amplitude = read_clip_amplitude(clip);
+  const MotionSequence gt = read_motion(clip / "motion.npz");
+  const std::size_t T = amplitude.size() / kIntensityDims;
+  ASSERT_GT(T, static_cast<std::size_t>(generator.window()));  // several windows, cross-faded
+  const MotionSequence window = generator.map_intensities(amplitude, gt.fps, IntensityRange::kWindow);
+  const MotionSequence mean = generator.map_intensities(amplitude, gt.fps, IntensityRange::kTrainMean);
+  ASSERT_EQ(window.frames(), T);
+  EXPECT_EQ(window.head_model, gt.head_model);
+  EXPECT_TRUE(std::all_of(window.neck_pose.begin(), window.neck_pose.end(), [](float v) { return v == 0.0f; }));
+  EXPECT_TRUE(std::all_of(window.expression.begin(), window.expression.end(), [](float v) { return std::isfinite(v); }));
+  EXPECT_NE(window.jaw_pose, mean.jaw_pose);
+  std::vector<double> jaw_gt, jaw_mapped;
+  for (std::size_t t = 0; t < std::min(T, gt.frames()); ++t) {
+    jaw_gt.push_back(gt.jaw_pose[t * 3]);
+    jaw_mapped.push_back(window.jaw_pose[t * 3]);
+  }
+  EXPECT_GT(correlation(jaw_gt, jaw_mapped), 0.5);
+  for (const auto& [variant, path] : bundle->baselines) {
+    if (variant != "direct-flame") continue;
+    const Generator direct = Generator::load(path);
+    EXPECT_THROW(direct.map_intensities(amplitude, gt.fps, IntensityRange::kWindow), UserError);
+  }
+}
+
+// --oracle: two more rows, the GT intensities through the model's mapper with the true and with the
+// train-mean window ranges; with the true ranges the mapper is closer to the performer than the
+// static mean pose.
+TEST(EvalCommand, OracleRowsMapTheClipsOwnIntensities) {
+  std::string error;
+  const fs::path root = eval_corpus(&error);
+  ASSERT_TRUE(error.empty()) << error;
+  const fs::path out = test::scratch_dir("eval-oracle");
+  auto r = test::run_think2sing("eval '" + (root / "data").string() + "' --split train --oracle -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = nlohmann::json::parse(test::read_file(out / "metrics.json"));
+  const auto& rows = report.at("rows");
+  ASSERT_EQ(rows.size(), 5u) << report.dump(2);
+  EXPECT_EQ(rows[3].at("name"), "Intensity2Motion on GT intensities, window min/max (oracle)");
+  EXPECT_EQ(rows[4].at("name"), "Intensity2Motion on GT intensities, train mean min/max (oracle)");
+  const double static_lve = rows[0].at("metrics").at("lve_mm").get<double>();
+  EXPECT_LT(rows[3].at("metrics").at("lve_mm").get<double>(), static_lve) << report.dump(2);
+  EXPECT_LT(rows[3].at("metrics").at("freeze_rate_percent").get<double>(), 100.0);
+  EXPECT_NE(rows[3].at("metrics").at("lve_mm"), rows[4].at("metrics").at("lve_mm"));
 }
 
 // --llm-url adds the LLM-reasoned row; an unreachable endpoint is retried, then each song falls

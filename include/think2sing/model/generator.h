@@ -33,6 +33,12 @@ struct GenerateOptions {
   int overlap = -1;       // frames shared by consecutive windows; -1 = window / 4
 };
 
+// The per-window min/max of dL that Intensity2Motion is given with the intensities.
+enum class IntensityRange {
+  kWindow,     // each window's own (as in training; known only when the amplitudes are)
+  kTrainMean,  // the train split's mean window min/max (what generate() uses)
+};
+
 // First frames of the generation windows of a `frames`-long song (see above). Exposed for tests
 // and the seam statistic.
 std::vector<int> window_starts(int frames, int window, int overlap);
@@ -49,6 +55,12 @@ class Generator {
   // `progress` counts windows.
   MotionSequence generate(const FrameFeatures& features, const std::vector<MotionSubtitle>& subtitles,
                           const GenerateOptions& options, const Progress& progress = {}) const;
+
+  // Intensity2Motion alone (the oracle diagnostic of `eval --oracle`): amplitudes dL [T * 42] in
+  // metres (a dataset clip's intensity.npz) -> expression and jaw at `fps`, in the generation
+  // windows of generate() with the same cross-fade; the neck pose is left at zero. UserError for a
+  // variant without Intensity2Motion (direct-flame, regression).
+  MotionSequence map_intensities(const std::vector<float>& amplitude, double fps, IntensityRange range) const;
 
   // Writes an inference-only copy (config, normalisation, vocabulary, weights; no optimizer or RNG
   // state, about a third of the training checkpoint) that load() reads. Atomic.

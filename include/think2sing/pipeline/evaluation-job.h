@@ -10,7 +10,10 @@
 //                    was unreachable fall back to the offline reasoner and are counted in metrics.json
 // plus the bundle's baselines (`baselines`: the regression baseline, direct-flame, lyrics-sub, each
 // trained on the same split) and any extra checkpoints (`extra_models`), each conditioned as it was
-// trained: GT subtitles, the lyric lines (lyrics-sub) or nothing (regression, no-sub). Set-level
+// trained: GT subtitles, the lyric lines (lyrics-sub) or nothing (regression, no-sub). With `oracle`,
+// two diagnostic rows of what Intensity2Motion alone costs: the clip's own GT intensities (its
+// intensity.npz) through the model's mapper, with each window's true min/max and with the train
+// mean min/max that inference uses, the neck taken from the GT (Generator::map_intensities). Set-level
 // FID_fm / FID_dfm / SND per row. metrics.json lists the baselines the bundle lacks.
 //
 // Writes metrics.json, metrics.md and index.html (bar charts per metric; for the first clip GT vs
@@ -37,6 +40,7 @@ struct EvaluationRequest {
   std::string model;  // empty = the embedded default
   std::vector<std::pair<std::string, std::filesystem::path>> extra_models;  // (row name, checkpoint)
   bool baselines = false;  // also every baseline of the model's bundle (ModelBundle::baselines)
+  bool oracle = false;     // also the Intensity2Motion oracle rows (GT intensities through the mapper)
   std::optional<LlmConfig> llm;  // also a row with Sing-CoT subtitles from this LLM (offline fallback per song)
   std::uint64_t seed = 0;
   std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html
@@ -45,7 +49,7 @@ struct EvaluationRequest {
 
 struct EvaluationRow {
   std::string name;
-  std::int64_t parameters = 0;  // 0 for mean-gt
+  std::int64_t parameters = 0;  // 0 for mean-gt and the oracle rows
   MetricSummary summary;
 };
 

@@ -57,6 +57,10 @@ std::vector<WindowRef> sample_windows(const std::vector<TrainingClip>& clips, in
 // at most `max_windows`.
 std::vector<WindowRef> evaluation_windows(const std::vector<TrainingClip>& clips, int window, int max_windows);
 
+// A dataset clip's intensity proxy: dL [T * 42] (metres) of its intensity.npz. InputError when the
+// file or its 'amplitude' [T, 42] array is missing or malformed.
+std::vector<float> read_clip_amplitude(const std::filesystem::path& clip_dir);
+
 // Normalised intensity of frames [s, s + L) (I = 2 (dL - min) / (max - min) - 1, 0 when max == min):
 // values [L * 42] and the window's min/max [42] each.
 void window_intensity(const TrainingClip& clip, int s, int L, float* values, float* min, float* max);
