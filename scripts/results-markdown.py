@@ -148,21 +148,19 @@ if oracle_window and oracle_mean and gt:
     if df:
         out.append(f"| direct-flame (no mapper), for comparison | {df['lve_mm']:.3f} | {df['fve_mm']:.3f} | {f1(df):.3f} |")
     out.append("")
-    verdict = []
-    if mean_gt and w["lve_mm"] >= mean_gt["lve_mm"]:
-        verdict.append(f"even with perfect intensities the mapper is no closer to the performer than the static mean pose "
-                       f"({w['lve_mm']:.3f} vs {mean_gt['lve_mm']:.3f} mm): the mapping loses most of the motion")
-    elif df and w["lve_mm"] > df["lve_mm"]:
-        verdict.append(f"with perfect intensities the mapper alone is further from the performer than direct-flame "
-                       f"({w['lve_mm']:.3f} vs {df['lve_mm']:.3f} mm): the intensity proxy loses information that "
-                       "direct generation keeps, so it bounds the full model")
-    else:
-        verdict.append(f"with perfect intensities the mapper reaches {w['lve_mm']:.3f} mm, below the full model's "
-                       f"{gt['lve_mm']:.3f} mm: most of the full model's error comes from predicting the intensities, not "
-                       "from mapping them")
-    if m["lve_mm"] - w["lve_mm"] > 0.5 * max(gt["lve_mm"] - w["lve_mm"], 1e-9):
-        verdict.append("the unknown per-window range (replaced by the train mean at inference) is the larger part of the gap")
-    out.append("Here " + "; ".join(verdict) + ".\n")
+    steps = {"the mapper itself (perfect intensities and ranges)": w["lve_mm"],
+             "the unknown window range (the train mean at inference)": m["lve_mm"] - w["lve_mm"],
+             "predicting the intensities and the neck": gt["lve_mm"] - m["lve_mm"]}
+    largest = max(steps, key=steps.get)
+    text = (f"Here the largest step is {largest}: {steps[largest]:+.3f} of the full model's {gt['lve_mm']:.3f} mm LVE "
+            f"(the mapper itself {w['lve_mm']:.3f} mm, the range {steps['the unknown window range (the train mean at inference)']:+.3f}, "
+            f"the prediction {steps['predicting the intensities and the neck']:+.3f}).")
+    if largest.startswith("the unknown window range"):
+        text += (" So a range the model can know at inference (predicted with the intensities, or a fixed normalisation) "
+                 "would likely help the full model more than a better mapper or denoiser.")
+    elif largest.startswith("the mapper"):
+        text += " So the intensity proxy loses motion that the mapper cannot recover; it bounds the full model."
+    out.append(text + "\n")
 out.append("## Retrieval ablation (`think2sing index eval`, offline Sing-CoT vs the annotated subtitles)\n")
 out.append((results / "retrieval.md").read_text().strip() + "\n")
 print("\n".join(out))
