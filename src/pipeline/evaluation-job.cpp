@@ -24,6 +24,7 @@
 #include "think2sing/reasoning/sing-cot.h"
 #include "think2sing/report/svg-chart.h"
 #include "think2sing/retrieval/agra-index.h"
+#include "think2sing/runtime/build-info.h"
 #include "think2sing/train/training-data.h"
 
 namespace t2s {
@@ -281,9 +282,19 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   std::vector<WorkerState> states(static_cast<std::size_t>(workers));
   std::vector<std::optional<ClipResult>> results(clips.size());
   std::atomic<std::size_t> done{0};
+  // The workers share the caller's intra-op threads: W workers each running all of them would
+  // oversubscribe the cores, and OpenMP's spinning teams then slow every worker down.
+  const int caller_threads = compute_threads();
+  const std::size_t running = std::min<std::size_t>(static_cast<std::size_t>(workers), clips.size());
+  const int share = std::max(1, caller_threads / static_cast<int>(std::max<std::size_t>(running, 1)));
+  struct RestoreThreads {
+    int threads;
+    ~RestoreThreads() { set_compute_threads(threads); }
+  } restore{caller_threads};
   parallel_for(clips.size(), workers, [&](std::size_t c, int worker) {
     WorkerState& s = states[static_cast<std::size_t>(worker)];
     if (!s.offline) {
+      if (running > 1) set_compute_threads(share);
       if (worker != 0) s.index.emplace(bundle.index);
       s.offline = make_offline_reasoner();
       if (q.llm) {
