@@ -52,18 +52,28 @@ TEST(ParallelFor, NeverStartsMoreThreadsThanTasks) {
   EXPECT_EQ(calls, 5);
 }
 
+// On the caller alone the hand-out stops right after the failing task; with more workers every
+// index handed out before it still ran (how many after it depends on the scheduler: not asserted).
 TEST(ParallelFor, TheFirstFailureStopsTheHandOutAndIsRethrown) {
-  std::atomic<std::size_t> ran{0};
-  try {
-    parallel_for(100000, 2, [&](std::size_t i, int) {
-      ++ran;
-      if (i == 10) throw std::runtime_error("clip 10 is bad");
-    });
-    FAIL() << "no exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "clip 10 is bad");
+  for (int workers : {1, 2, 3}) {
+    constexpr std::size_t kCount = 100000;
+    std::vector<std::atomic<int>> runs(kCount);
+    try {
+      parallel_for(kCount, workers, [&](std::size_t i, int) {
+        ++runs[i];
+        if (i == 10) throw std::runtime_error("clip 10 is bad");
+      });
+      FAIL() << "no exception with " << workers << " workers";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "clip 10 is bad");
+    }
+    for (std::size_t i = 0; i <= 10; ++i) EXPECT_EQ(runs[i].load(), 1) << i << " with " << workers << " workers";
+    std::size_t ran = 0;
+    for (const auto& r : runs) ran += static_cast<std::size_t>(r.load());
+    if (workers == 1) {
+      EXPECT_EQ(ran, 11u);
+    }
   }
-  EXPECT_LT(ran.load(), 100000u);  // stopped early, not run to the end
 }
 
 TEST(ParallelFor, WorkerCountIsTheRequestOrTheCores) {

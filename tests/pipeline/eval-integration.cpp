@@ -56,8 +56,9 @@ TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {
 }
 
 // Clips are evaluated by parallel workers (--threads) and folded in clip order: one worker and two
-// give the same report. (Not bit for bit: --threads also sets libtorch's intra-op threads, which
-// changes the rounding of its sums, ~1e-8 relative here.)
+// give the same report. (Compared to 1e-6 relative, not bit for bit: the workers split the caller's
+// libtorch intra-op threads, and other thread counts round libtorch's sums differently. Here both
+// runs use one intra-op thread per worker and the files are byte-identical.)
 TEST(EvalCommand, ParallelClipsGiveTheReportOfOneWorker) {
   std::string error;
   const fs::path root = eval_corpus(&error);
