@@ -11,6 +11,7 @@
 
 #include "think2sing/core/error.h"
 #include "think2sing/dataset/dataset-index.h"
+#include "think2sing/eval/lip-sync.h"
 #include "think2sing/model/generator.h"
 #include "think2sing/model/model-bundle.h"
 #include "think2sing/motion/motion-file.h"
@@ -122,20 +123,6 @@ TEST(EvalCommand, BaselinesAllAddsTheBundlesBaselines) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
-// Pearson correlation of two equally long series.
-double correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  const double n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
-
 // Intensity2Motion alone on a clip's own GT intensities: every frame mapped, the neck left at zero,
 // the jaw following the performer's; the train-mean range gives other motion than the true one;
 // direct-flame has no mapper.
@@ -163,7 +150,7 @@ TEST(OracleMapping, TheDefaultModelsMapperFollowsTheClipsOwnIntensities) {
     jaw_gt.push_back(gt.jaw_pose[t * 3]);
     jaw_mapped.push_back(window.jaw_pose[t * 3]);
   }
-  EXPECT_GT(correlation(jaw_gt, jaw_mapped), 0.5);
+  EXPECT_GT(pearson_correlation(jaw_gt, jaw_mapped), 0.5);
   for (const auto& [variant, path] : bundle->baselines) {
     if (variant != "direct-flame") continue;
     const Generator direct = Generator::load(path);
