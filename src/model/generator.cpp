@@ -65,7 +65,12 @@ Generator Generator::load(const std::filesystem::path& path, const std::string& 
     impl->header = h;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), std::string("checkpoint header: ") + e.what());
+  } catch (const InputError&) {
+    throw;
+  } catch (const UserError& e) {
+    throw InputError(path.string(), e.what());  // a bad config, named with its file
   }
+  if (f.archive.empty()) throw InputError(path.string(), "checkpoint holds no weights (its archive is empty)");
   if (impl->window < 1 || impl->window > 65536)
     throw InputError(path.string(), "checkpoint header: window of " + std::to_string(impl->window) + " frames is not in [1, 65536]");
   if (static_cast<int>(impl->stats.motion_mean.size()) != impl->config.num_expressions + 3)

@@ -1,4 +1,5 @@
 // Decoding, downmix, resampling and the error cases of the audio input.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
@@ -119,9 +120,19 @@ TEST(AudioDecoder, DataCutShortAfterTheHeaderDecodesWhatIsThere) {
   const fs::path cut = work_dir() / "cut-data.wav";
   fs::copy_file(good, cut, fs::copy_options::overwrite_existing);
   fs::resize_file(cut, size / 2);
+  testing::internal::CaptureStderr();
   const auto samples = decode_all(cut);
+  const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_GT(samples.size(), 7000u);
   EXPECT_LT(samples.size(), 9000u);
+  // The header said 1 s: the user is told what was really there.
+  const std::string real = fmt::format("holds {:.3f} s", samples.size() / 16000.0);
+  EXPECT_NE(err.find("the header promises 1.000 s"), std::string::npos) << err;
+  EXPECT_NE(err.find(real), std::string::npos) << err;
+  // A whole file says nothing.
+  testing::internal::CaptureStderr();
+  decode_all(good);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
 }
 
 TEST(Resampler, ConvertsLengthAndKeepsFrequency) {
@@ -168,14 +179,29 @@ TEST(Analysis, HeaderWithoutSamplesGivesAnEmptyAnalysis) {
   EXPECT_EQ(a.silence_rate, 0.0);
 }
 
-TEST(AudioDecoder, NonFiniteFloatSamplesBecomeSilence) {
-  const auto path = write_audio("nan.wav", 16000, 1, 1600, [](int, int i) {
-    return i % 2 ? std::numeric_limits<float>::quiet_NaN() : (i % 3 ? std::numeric_limits<float>::infinity() : 0.25f);
+TEST(AudioDecoder, NonFiniteSamplesAreAnInputErrorNamingTheFirstOnesTime) {
+  // 1 s of a tone, then a NaN in the right channel at 1.25 s, an infinity later.
+  const auto path = write_audio("nan.wav", 16000, 2, 32000, [](int c, int i) {
+    if (c == 1 && i == 20000) return std::numeric_limits<float>::quiet_NaN();
+    if (i == 30000) return std::numeric_limits<float>::infinity();
+    return 0.25f * std::sin(0.1f * i);
   }, SF_FORMAT_WAV | SF_FORMAT_FLOAT);
-  for (float x : decode_all(path)) EXPECT_TRUE(x == 0.0f || x == 0.25f) << x;
-  const Analysis a = analyze_audio(path);
-  for (float v : a.frames.log_mel) ASSERT_TRUE(std::isfinite(v));
-  for (float v : a.frames.loudness_dbfs) ASSERT_TRUE(std::isfinite(v));
+  try {
+    decode_all(path, 4096);
+    FAIL() << "a NaN sample decoded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path.string());
+    EXPECT_NE(e.problem().find("sample 20000 of channel 2 (at 1.250 s) is NaN"), std::string::npos) << e.what();
+  }
+  const auto inf = write_audio("inf.wav", 8000, 1, 800, [](int, int i) {
+    return i >= 400 ? -std::numeric_limits<float>::infinity() : 0.0f;
+  }, SF_FORMAT_WAV | SF_FORMAT_FLOAT);
+  EXPECT_THROW(analyze_audio(inf), InputError);
+  try {
+    analyze_audio(inf);
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("(at 0.050 s) is infinite"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Analysis, NoiseGivesNoSungLinesAndNoCrash) {

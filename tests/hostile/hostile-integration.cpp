@@ -17,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -302,6 +303,7 @@ struct Case {
   std::vector<std::string> outputs;   // exit 0: files under {o} that must exist and read back whole
   std::string llm_mode;               // non-empty: {llm} is the scripted server's URL for this mode
   double limit_s = 120.0;
+  std::string warning;                // non-empty: a substring of a `warning:` line on stderr
 };
 
 const std::string kAnalyze = "analyze {d}/in -o {o}";
@@ -339,7 +341,7 @@ std::vector<Case> cases() {
   }();
   std::vector<Case> c;
   auto audio = [&](std::string id, std::function<void(const fs::path&)> make, int code, std::string error) {
-    c.push_back(Case{id, std::move(make), kAnalyze, code, std::move(error), code == 0 ? kAnalysisFiles : std::vector<std::string>{}, "", 120.0});
+    c.push_back(Case{id, std::move(make), kAnalyze, code, std::move(error), code == 0 ? kAnalysisFiles : std::vector<std::string>{}, "", 120.0, ""});
   };
   // ---- audio, every format: empty, truncated, header-lying, extreme lengths, non-finite samples
   for (std::string ext : {"wav", "flac", "ogg", "mp3"}) {
@@ -350,20 +352,21 @@ std::vector<Case> cases() {
   audio("audio-wav-no-data", text("in", wav_header(16000, 1, 16, 1, 0)), 0, "");
   audio("audio-wav-claims-3-hours-holds-1-second",
         file("in", [](const fs::path&) { auto b = pcm16_wav(tone(1.0)); std::uint32_t n = 16000u * 2 * 10800; std::memcpy(&b[40], &n, 4); return b; }), 0, "");
+  c.back().warning = "in: the header promises 10800.000 s of audio but the file holds 1.000 s";
   audio("audio-wav-rate-0", text("in", wav_header(0, 1, 16, 1, 200) + Bytes(200, '\0')), 2, "not a readable audio file");
   audio("audio-wav-rate-1hz", text("in", wav_header(1, 1, 16, 1, 200) + Bytes(200, '\0')), 2, "outside the supported");
-  audio("audio-wav-rate-4ghz", text("in", wav_header(-1, 1, 16, 1, 200) + Bytes(200, '\0')), 2, "");
+  audio("audio-wav-rate-4ghz", text("in", wav_header(-1, 1, 16, 1, 200) + Bytes(200, '\0')), 2, "not a readable audio file");
   audio("audio-wav-0-channels", text("in", wav_header(16000, 0, 16, 1, 200) + Bytes(200, '\0')), 2, "not a readable audio file");
   audio("audio-wav-1000-channels", text("in", wav_header(16000, 1000, 16, 1, 8000) + Bytes(8000, '\x01')), 0, "");
   audio("audio-wav-bits-7", text("in", wav_header(16000, 1, 7, 1, 200) + Bytes(200, '\0')), 0, "");  // read as 8-bit
-  audio("audio-wav-format-tag-garbage", text("in", wav_header(16000, 1, 16, 0x7777, 200) + Bytes(200, '\0')), 2, "");
+  audio("audio-wav-format-tag-garbage", text("in", wav_header(16000, 1, 16, 0x7777, 200) + Bytes(200, '\0')), 2, "Malformed 'fmt ' chunk");
   audio("audio-wav-1-sample", text("in", pcm16_wav({0.5f})), 0, "");
-  audio("audio-wav-nan-samples", text("in", nan_bytes), 0, "");
+  audio("audio-wav-nan-samples", text("in", nan_bytes), 2, "sample 0 of channel 1 (at 0.000 s) is NaN");
   audio("audio-wav-inf-samples", file("in", [](const fs::path&) {
           std::vector<float> x(48000);
           for (std::size_t i = 0; i < x.size(); ++i) x[i] = i % 2 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
           return float_wav(x);
-        }), 0, "");
+        }), 2, "(at 0.000 s) is infinite");
   audio("audio-text-named-wav", text("in", "this is not audio\n"), 2, "not a readable audio file");
   audio("audio-flac-truncated", file("in", [](const fs::path&) { return head_bytes(fs::path(T2S_SOURCE_DIR) / "data/demo/daisy.flac", 6000); }), 2, "read error");
   audio("audio-flac-header-only", file("in", [](const fs::path&) { return head_bytes(fs::path(T2S_SOURCE_DIR) / "data/demo/daisy.flac", 42); }), 0, "");  // no frames: an empty song
@@ -377,13 +380,13 @@ std::vector<Case> cases() {
       base_song(d);
       ffmpeg_convert(d, ext);
       write(d / ("in." + ext), head_bytes(d / ("ok." + ext), 3000));
-    }, ext == "ogg" ? 2 : 0, "");  // ogg: "file is malformed"; mp3: the frames that are there
+    }, ext == "ogg" ? 2 : 0, ext == "ogg" ? "file is malformed" : "");  // mp3: the frames that are there
     c.back().args = "analyze {d}/in." + ext + " -o {o}";
     audio("audio-" + ext + "-header-only", [ext](const fs::path& d) {
       base_song(d);
       ffmpeg_convert(d, ext);
       write(d / ("in." + ext), head_bytes(d / ("ok." + ext), ext == "ogg" ? 58 : 10));
-    }, 2, "");
+    }, 2, ext == "ogg" ? "file is malformed" : "no audio frames found");
     c.back().args = "analyze {d}/in." + ext + " -o {o}";
   }
   // A real 3-hour file: 16 kHz mono 16-bit digital silence, 345.6 MB written sparsely (no disk use).
@@ -394,12 +397,12 @@ std::vector<Case> cases() {
     fs::resize_file(d / "in", 44 + static_cast<std::uintmax_t>(n));
   }, 0, "");
   c.back().limit_s = 300.0;
-  audio("audio-is-a-directory", [](const fs::path& d) { base_song(d); fs::create_directories(d / "in"); }, 2, "");
+  audio("audio-is-a-directory", [](const fs::path& d) { base_song(d); fs::create_directories(d / "in"); }, 2, "is actually a directory");
 
   // ---- lyrics: LRC and SRT
   auto lyrics = [&](std::string id, std::string name, std::function<void(const fs::path&)> make, int code, std::string error) {
     c.push_back(Case{id, std::move(make), "analyze {d}/ok.wav --lyrics {d}/" + name + " -o {o}", code, std::move(error),
-                 code == 0 ? kAnalysisFiles : std::vector<std::string>{}, "", 120.0});
+                 code == 0 ? kAnalysisFiles : std::vector<std::string>{}, "", 120.0, ""});
   };
   lyrics("lrc-invalid-utf8", "in.lrc", text("in.lrc", "[00:01.00]hello \xff\xfe world\n"), 2, "invalid UTF-8");
   lyrics("lrc-binary-garbage", "in.lrc", file("in.lrc", [](const fs::path&) { Bytes b; for (int i = 0; i < 2560; ++i) b += char(i * 37); return b; }), 2, "UTF-8");
@@ -422,9 +425,9 @@ std::vector<Case> cases() {
   lyrics("lrc-empty", "in.lrc", text("in.lrc", ""), 0, "");
   lyrics("srt-reversed-interval", "in.srt", text("in.srt", "1\n00:00:02,000 --> 00:00:01,000\nhello\n\n"), 2, "end time is before start time");
   lyrics("srt-negative-time", "in.srt", text("in.srt", "1\n-00:00:01,000 --> 00:00:01,000\nhello\n\n"), 2, "bad start time");
-  lyrics("srt-minutes-out-of-range", "in.srt", text("in.srt", "1\n00:61:00,000 --> 00:62:00,000\nhello\n\n"), 2, "");
+  lyrics("srt-minutes-out-of-range", "in.srt", text("in.srt", "1\n00:61:00,000 --> 00:62:00,000\nhello\n\n"), 2, "bad start time '00:61:00,000'");
   lyrics("srt-huge-hours", "in.srt", text("in.srt", "1\n99999999999:00:00,000 --> 99999999999:00:01,000\nhello\n\n"), 2, "bad start time");
-  lyrics("srt-garbage", "in.srt", text("in.srt", "\x01\x02 garbage --> ???\n\n"), 2, "");
+  lyrics("srt-garbage", "in.srt", text("in.srt", "\x01\x02 garbage --> ???\n\n"), 2, "in.srt:1: bad start time");
   lyrics("srt-invalid-utf8", "in.srt", text("in.srt", "1\n00:00:01,000 --> 00:00:02,000\n\xc3\x28\n\n"), 2, "invalid UTF-8");
   lyrics("srt-1mb-single-line", "in.srt", text("in.srt", "1\n00:00:01,000 --> 00:00:02,000\n" + std::string(1 << 20, 'b') + "\n\n"), 0, "");
   lyrics("srt-200k-blocks", "in.srt", text("in.srt", repeat(200000, [](std::size_t i) {
@@ -440,16 +443,16 @@ std::vector<Case> cases() {
     base_song(d);
     write(d / "in.txt", "la\n");
     fs::resize_file(d / "in.txt", (64u << 20) + 1);
-  }, 2, "");
+  }, 2, "larger than the limit of 67108864");
 
   // ---- motion subtitles (animate --subtitles)
   auto subs = [&](std::string id, std::string content, int code, std::string error) {
     c.push_back(Case{id, text("in.srt", std::move(content)), kAnimateSubs, code, std::move(error),
-                 code == 0 ? kAnimateFiles : std::vector<std::string>{}, "", 120.0});
+                 code == 0 ? kAnimateFiles : std::vector<std::string>{}, "", 120.0, ""});
   };
   subs("subtitles-unknown-region", "1\n00:00:00,500 --> 00:00:01,500\nnose: wiggles\n\n", 2, "region");
-  subs("subtitles-reversed-interval", "1\n00:00:02,000 --> 00:00:01,000\nmouth: smile slightly\n\n", 2, "");
-  subs("subtitles-negative-time", "1\n-00:00:01,000 --> 00:00:01,000\nmouth: smile slightly\n\n", 2, "");
+  subs("subtitles-reversed-interval", "1\n00:00:02,000 --> 00:00:01,000\nmouth: smile slightly\n\n", 2, "end time is before start time");
+  subs("subtitles-negative-time", "1\n-00:00:01,000 --> 00:00:01,000\nmouth: smile slightly\n\n", 2, "bad start time '-00:00:01,000'");
   subs("subtitles-invalid-utf8", "1\n00:00:00,500 --> 00:00:01,500\nmouth: \xe2\x28\xa1\n\n", 2, "invalid UTF-8");
   subs("subtitles-1mb-description", "1\n00:00:00,500 --> 00:00:01,500\nmouth: " + std::string(1 << 20, 'o') + "\n\n", 0, "");
   subs("subtitles-after-the-song", "1\n10:00:00,000 --> 10:00:05,000\nmouth: smile slightly\n\n", 0, "");
@@ -460,23 +463,23 @@ std::vector<Case> cases() {
                        (ms + 1) / 1000 % 60, (ms + 1) % 1000, i % 2 ? "mouth" : "eyes");
          return std::string(b);
        }), 0, "");
-  subs("subtitles-garbage", "<<<>>> --> ;;;\n", 2, "");
+  subs("subtitles-garbage", "<<<>>> --> ;;;\n", 2, "in.srt:1: bad start time");
 
   // ---- motion .npz (annotate and export)
   auto motion = [&](std::string id, std::function<Bytes()> bytes, int code, std::string error, const std::string& args = kAnnotate) {
     c.push_back(Case{id, [bytes](const fs::path& d) { base_song(d); write(d / "in.npz", bytes()); }, args, code, std::move(error),
-                 code == 0 ? std::vector<std::string>{args == kAnnotate ? "subs.srt" : "head.glb"} : std::vector<std::string>{}, "", 120.0});
+                 code == 0 ? std::vector<std::string>{args == kAnnotate ? "subs.srt" : "head.glb"} : std::vector<std::string>{}, "", 120.0, ""});
   };
   motion("npz-empty", [] { return Bytes(); }, 2, "file is empty");
   motion("npz-not-a-zip", [] { return Bytes("expression = [1, 2, 3]\n"); }, 2, "not a valid .npz/zip archive");
   motion("npz-truncated", [] { Bytes b = npz_bytes(motion_arrays()); return b.substr(0, b.size() / 2); }, 2, "not a valid .npz/zip archive");
-  motion("npz-truncated-compressed", [] { Bytes b = npz_bytes(motion_arrays(), true); return b.substr(0, b.size() - 30); }, 2, "");
+  motion("npz-truncated-compressed", [] { Bytes b = npz_bytes(motion_arrays(), true); return b.substr(0, b.size() - 30); }, 2, "no end-of-central-directory record");
   motion("npz-missing-expression", [] { return npz_bytes(without(motion_arrays(), "expression")); }, 2, "missing key 'expression'");
   motion("npz-missing-fps", [] { return npz_bytes(without(motion_arrays(), "fps")); }, 2, "missing key 'fps'");
-  motion("npz-no-arrays", [] { return ZipWriter().finish(); }, 2, "");
+  motion("npz-no-arrays", [] { return ZipWriter().finish(); }, 2, "archive holds no arrays");
   motion("npz-jaw-wrong-shape", [] { auto a = motion_arrays(); a["jaw_pose"] = npy_float32({30, 2}, std::vector<float>(60)); return npz_bytes(a); }, 2, "jaw_pose must have shape");
   motion("npz-expression-1d", [] { auto a = motion_arrays(); a["expression"] = npy_float32({30}, std::vector<float>(30)); return npz_bytes(a); }, 2, "expression must have shape");
-  motion("npz-expression-strings", [] { auto a = motion_arrays(); a["expression"] = npy_unicode(std::vector<std::string>(60, "x"), false); a["expression"].shape = {30, 2}; return npz_bytes(a); }, 2, "");
+  motion("npz-expression-strings", [] { auto a = motion_arrays(); a["expression"] = npy_unicode(std::vector<std::string>(60, "x"), false); a["expression"].shape = {30, 2}; return npz_bytes(a); }, 2, "expected a numeric array");
   motion("npz-frames-mismatch", [] { auto a = motion_arrays(); a["neck_pose"] = npy_float32({29, 3}, std::vector<float>(87)); return npz_bytes(a); }, 2, "frames");
   motion("npz-nan-expression", [] {
     auto a = motion_arrays();
@@ -498,11 +501,11 @@ std::vector<Case> cases() {
   motion("npz-object-dtype", [] { return motion_with_raw("expression", raw_npy("{'descr': '|O8', 'fortran_order': False, 'shape': (30, 2), }", Bytes(480, '\0'))); }, 2, "pickled");
   motion("npz-float16", [] { return motion_with_raw("jaw_pose", raw_npy("{'descr': '<f2', 'fortran_order': False, 'shape': (30, 3), }", Bytes(180, '\0'))); }, 2, "float16");
   motion("npz-shape-larger-than-data", [] { return motion_with_raw("jaw_pose", raw_npy("{'descr': '<f4', 'fortran_order': False, 'shape': (3000000, 3), }", Bytes(360, '\0'))); }, 2, "truncated");
-  motion("npz-shape-overflows", [] { return motion_with_raw("jaw_pose", raw_npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1099511627776, 1099511627776, 3), }", Bytes(360, '\0'))); }, 2, "");
-  motion("npz-zero-frames-huge-width", [] { auto a = motion_arrays(0); a["expression"] = npy_float32({0, std::size_t{1} << 38}, {}); a.erase("expression_names"); return npz_bytes(a); }, 2, "");
+  motion("npz-shape-overflows", [] { return motion_with_raw("jaw_pose", raw_npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1099511627776, 1099511627776, 3), }", Bytes(360, '\0'))); }, 2, "array is implausibly large");
+  motion("npz-zero-frames-huge-width", [] { auto a = motion_arrays(0); a["expression"] = npy_float32({0, std::size_t{1} << 38}, {}); a.erase("expression_names"); return npz_bytes(a); }, 2, "274877906944 expression coefficients");
   motion("npz-header-garbage", [] { return motion_with_raw("jaw_pose", raw_npy("{'descr': '<f4', 'shape': ((((((, }", Bytes(360, '\0'))); }, 2, "malformed .npy header");
-  motion("npz-crc-mismatch", [] { Bytes b = npz_bytes(motion_arrays()); b[b.find("\x93NUMPY") + 200] ^= 0x5a; return b; }, 2, "");
-  motion("npz-zip-bomb-declared-100-gib", [] { return lie_about_sizes(npz_bytes(motion_arrays(), true), 0xffffffffu); }, 2, "");
+  motion("npz-crc-mismatch", [] { Bytes b = npz_bytes(motion_arrays()); b[b.find("\x93NUMPY") + 200] ^= 0x5a; return b; }, 2, "CRC-32 mismatch");
+  motion("npz-zip-bomb-declared-100-gib", [] { return lie_about_sizes(npz_bytes(motion_arrays(), true), 0xffffffffu); }, 2, "exceeds the limit");
   motion("npz-zip-bomb-lying-size", [] { return lie_about_sizes(deflated_bomb(64u << 20), 1000); }, 2, "inflates to more than its declared size");
   motion("npz-zip-bomb-3-gib", [] { return deflated_bomb(3ull << 30); }, 2, "exceeds the limit");
   motion("npz-10000-members", [] {
@@ -533,7 +536,7 @@ std::vector<Case> cases() {
 
   // ---- checkpoints (animate --model; train --resume is below)
   auto ckpt = [&](std::string id, std::function<void(const fs::path&)> make, std::string error) {
-    c.push_back(Case{id, [make](const fs::path& d) { base_song(d); make(d / "in.t2s"); }, kAnimateModel, 2, std::move(error), {}, "", 120.0});
+    c.push_back(Case{id, [make](const fs::path& d) { base_song(d); make(d / "in.t2s"); }, kAnimateModel, 2, std::move(error), {}, "", 120.0, ""});
   };
   ckpt("checkpoint-empty", [](const fs::path& p) { write(p, ""); }, "not a think2sing checkpoint");
   ckpt("checkpoint-text", [](const fs::path& p) { write(p, "not a checkpoint at all, just text"); }, "not a think2sing checkpoint");
@@ -564,14 +567,14 @@ std::vector<Case> cases() {
   ckpt("checkpoint-not-a-generator", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["kind"] = "something-else"; }); }, "not a generator checkpoint");
   ckpt("checkpoint-absurd-config", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["config"]["num_expressions"] = 2000000000; }); }, "do not match");
   ckpt("checkpoint-negative-window", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["train"]["window"] = -1; }); }, "window");
-  ckpt("checkpoint-negative-config", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["config"]["d_model"] = -64; }); }, "");
-  ckpt("checkpoint-archive-garbage", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.archive = std::string(4096, 'g'); }); }, "");
-  ckpt("checkpoint-archive-empty", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.archive.clear(); }); }, "");
+  ckpt("checkpoint-negative-config", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.header["config"]["d_model"] = -64; }); }, "in.t2s': model config: inconsistent sizes");
+  ckpt("checkpoint-archive-garbage", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.archive = std::string(4096, 'g'); }); }, "checkpoint weights do not match the model");
+  ckpt("checkpoint-archive-empty", [](const fs::path& p) { edited_checkpoint(p, [](CheckpointFile& f) { f.archive.clear(); }); }, "checkpoint holds no weights");
 
   // ---- LLM replies (subtitles --llm-url against the scripted server): a documented valid result,
   // the offline reasoner's or the rounds' repair, never a crash or a hang
   auto llm = [&](std::string id, std::string mode) {
-    c.push_back({id, base_song, kSubtitlesLlm, 0, "", {"subs.srt", "trace.json"}, mode, 120.0});
+    c.push_back({id, base_song, kSubtitlesLlm, 0, "", {"subs.srt", "trace.json"}, mode, 120.0, ""});
   };
   llm("llm-empty-content", "empty");
   llm("llm-empty-body", "empty-body");
@@ -620,8 +623,15 @@ TEST_P(Hostile, FailsCleanlyOrGivesAValidResult) {
   ASSERT_EQ(r.exit_code, c.exit_code) << shown;
   const auto errors = test::error_lines(r.err);
   const auto files = test::files_under(out);
+  if (!c.warning.empty()) {
+    bool warned = false;
+    std::istringstream lines(r.err);
+    for (std::string line; std::getline(lines, line);) warned |= line.rfind("warning: ", 0) == 0 && line.find(c.warning) != std::string::npos;
+    EXPECT_TRUE(warned) << "expected a warning with '" << c.warning << "': " << shown;
+  }
   if (c.exit_code == 2) {
     ASSERT_EQ(errors.size(), 1u) << shown;
+    ASSERT_FALSE(c.error.empty()) << "an exit-2 case names a substring of its error; this run said: " << errors[0];
     EXPECT_EQ(errors[0].rfind("error: internal", 0), std::string::npos) << shown;
     EXPECT_NE(errors[0].find(c.error), std::string::npos) << "expected '" << c.error << "' in: " << errors[0];
     EXPECT_TRUE(files.empty()) << "a failed run left " << files.front() << ": " << shown;

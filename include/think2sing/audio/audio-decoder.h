@@ -36,7 +36,8 @@ class AudioDecoder {
   const std::filesystem::path& path() const { return path_; }
 
   // Reads up to `max_frames` frames, averages the channels, and replaces `mono` with them.
-  // Returns false at the end of the file (then `mono` is empty). Throws InputError on a read error.
+  // Returns false at the end of the file (then `mono` is empty). Throws InputError on a read error and on a
+  // NaN or infinite sample (naming its time); warns once when the file holds fewer frames than its header says.
   bool read_mono(std::vector<float>& mono, std::size_t max_frames = 16384);
   // As read_mono, and also the side signal (first channel - second) / 2 for the vocal
   // separation's centre mask; `side` is left empty for a mono file.
@@ -51,6 +52,8 @@ class AudioDecoder {
   AudioInfo info_;
   std::vector<float> interleaved_;
   std::int64_t position_ = 0;
+  std::int64_t declared_frames_ = 0;  // what the header promises (a WAV's data chunk before libsndfile's clamp)
+  bool short_warned_ = false;
 };
 
 // Opens and closes the file: its format, rate, channels and length.
