@@ -2,15 +2,8 @@
 
 #include <fmt/format.h>
 
-// Debian's cpp-httplib is a compiled library built with OpenSSL, zlib and brotli: its header
-// must see the same CPPHTTPLIB_* definitions (from `pkg-config cpp-httplib`) or the ABI differs.
-// Without them the client is left out and transcribe_audio says so.
-#if defined(CPPHTTPLIB_OPENSSL_SUPPORT)
-#define T2S_HAVE_HTTP_CLIENT 1
-#include <httplib.h>
-#endif
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -20,6 +13,8 @@
 #include "think2sing/audio/resampler.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/io/http-post.h"
+#include "think2sing/io/text-file.h"
 
 namespace t2s {
 namespace {
@@ -29,17 +24,6 @@ void put(std::string& out, T value) {
   char bytes[sizeof(T)];
   std::memcpy(bytes, &value, sizeof(T));
   out.append(bytes, sizeof(T));
-}
-
-// Splits "http://host:port/prefix" into "http://host:port" and "/prefix" (without trailing '/').
-[[maybe_unused]] std::pair<std::string, std::string> split_url(const std::string& url) {
-  const std::size_t scheme = url.rfind("http://", 0) == 0 ? 7 : url.rfind("https://", 0) == 0 ? 8 : 0;
-  if (scheme == 0) throw UserError(fmt::format("--asr-url '{}': expected an http:// or https:// URL", url));
-  const auto slash = url.find('/', scheme);
-  std::string base = slash == std::string::npos ? url : url.substr(0, slash);
-  std::string path = slash == std::string::npos ? "" : url.substr(slash);
-  while (!path.empty() && path.back() == '/') path.pop_back();
-  return {base, path};
 }
 
 }  // namespace
@@ -104,49 +88,44 @@ TimedLyrics parse_transcription(const std::string& body, const std::string& sour
   return lyrics;
 }
 
-#if !defined(T2S_HAVE_HTTP_CLIENT)
-TimedLyrics transcribe_audio(const std::filesystem::path&, const AsrConfig&) {
-  throw NotImplementedError("--asr-url (this build is not linked with cpp-httplib)");
-}
-#else
 TimedLyrics transcribe_audio(const std::filesystem::path& audio, const AsrConfig& config) {
-  const auto [base, prefix] = split_url(config.url);
-  const std::string path =
-      (prefix.size() >= 3 && prefix.compare(prefix.size() - 3, 3, "/v1") == 0 ? prefix : prefix + "/v1") +
-      "/audio/transcriptions";
-  const std::string wav = encode_wav16k(audio);
-  httplib::MultipartFormDataItems items = {
-      {"file", wav, audio.stem().string() + ".wav", "audio/wav"},
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.timeout_s));
+  const auto [base, prefix] = split_http_url(config.url, "--asr-url");
+  if (!http_client_built()) throw NotImplementedError("--asr-url (this build is not linked with cpp-httplib)");
+  HttpPost post;
+  post.base = base;
+  post.path = (prefix.size() >= 3 && prefix.compare(prefix.size() - 3, 3, "/v1") == 0 ? prefix : prefix + "/v1") +
+              "/audio/transcriptions";
+  std::vector<FormField> fields = {
+      {"file", encode_wav16k(audio), audio.stem().string() + ".wav", "audio/wav"},
       {"model", config.model, "", ""},
       {"response_format", "verbose_json", "", ""},
       {"temperature", "0", "", ""},
   };
-  if (!config.language.empty()) items.push_back({"language", config.language, "", ""});
-  httplib::Client client(base);
-  const auto seconds = static_cast<time_t>(config.timeout_s);
-  client.set_connection_timeout(10, 0);
-  client.set_read_timeout(seconds, 0);
-  client.set_write_timeout(seconds, 0);
-  httplib::Headers headers;
-  if (!config.api_key.empty()) headers.emplace("Authorization", "Bearer " + config.api_key);
-  log_info("transcribing '{}' with {}{}", audio.string(), base, path);
-  const auto res = client.Post(path, headers, items);
-  if (!res) {
-    throw UserError(fmt::format("cannot reach the transcription server {}: {}", base, httplib::to_string(res.error())));
+  if (!config.language.empty()) fields.push_back({"language", config.language, "", ""});
+  post.body = multipart_form(fields, post.content_type);
+  if (!config.api_key.empty()) post.headers.emplace_back("Authorization", "Bearer " + config.api_key);
+  log_info("transcribing '{}' with {}{}", audio.string(), base, post.path);
+  const HttpAnswer res = http_post(post, deadline, config.timeout_s, kMaxTranscriptionBytes);
+  if (res.outcome == HttpAnswer::Outcome::kDeadline) {
+    throw UserError(fmt::format("transcription server {}: no whole answer within --asr-timeout {:.0f} s", base, config.timeout_s));
   }
-  if (res->status != 200) {
-    std::string message = res->body.substr(0, 300);
+  if (res.outcome != HttpAnswer::Outcome::kAnswered) {
+    throw UserError(fmt::format("cannot reach the transcription server {}: {}", base, res.problem));
+  }
+  if (res.status != 200) {
+    std::string message = utf8_excerpt(res.body, 300);
     try {
-      const auto j = nlohmann::json::parse(res->body);
-      if (j.contains("error") && j["error"].is_object() && j["error"].contains("message")) {
-        message = j["error"]["message"].get<std::string>();
+      const auto j = nlohmann::json::parse(res.body);
+      if (j.contains("error") && j["error"].is_object() && j["error"].contains("message") && j["error"]["message"].is_string()) {
+        message = utf8_excerpt(j["error"]["message"].get<std::string>(), 300);
       }
     } catch (const std::exception&) {
     }
-    throw UserError(fmt::format("transcription server {}{} answered HTTP {}: {}", base, path, res->status, message));
+    throw UserError(fmt::format("transcription server {}{} answered HTTP {}: {}", base, post.path, res.status, message));
   }
-  return parse_transcription(res->body, base + path);
+  return parse_transcription(res.body, base + post.path);
 }
-#endif
 
 }  // namespace t2s

@@ -17,6 +17,7 @@ struct AnalyzeOptions {
   bool separate_vocals = false;
   std::string asr_url;
   std::string asr_model = "whisper-1";
+  double asr_timeout_s = 300.0;
   std::string thresholds;
   std::string output;
   std::string frames;
@@ -34,6 +35,7 @@ void run_analyze(const AnalyzeOptions& o) {
     AsrConfig asr;
     asr.url = o.asr_url;
     asr.model = o.asr_model;
+    asr.timeout_s = o.asr_timeout_s;
     // The key comes from the environment only, never a flag (it would land in shell history).
     if (const char* key = std::getenv("THINK2SING_ASR_API_KEY")) asr.api_key = key;
     options.asr = asr;
@@ -60,6 +62,8 @@ void add_analyze_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--asr-url", o->asr_url, "OpenAI-compatible transcription endpoint base URL, used when no lyrics are given")
       ->envname("THINK2SING_ASR_URL");
   cmd->add_option("--asr-model", o->asr_model, "Model name sent to the transcription endpoint")->envname("THINK2SING_ASR_MODEL");
+  cmd->add_option("--asr-timeout", o->asr_timeout_s, "Overall deadline for the transcription, seconds (upload and answer)")
+      ->check(CLI::Range(1.0, 3600.0));
   cmd->add_option("--thresholds", o->thresholds, "Global acoustic thresholds (JSON) for an unseen singer; default: this song's percentiles")
       ->check(CLI::ExistingFile);
   add_fps_option(cmd, &o->fps);

@@ -2,19 +2,14 @@
 
 #include <fmt/format.h>
 
-#if defined(CPPHTTPLIB_OPENSSL_SUPPORT)
-#define T2S_HAVE_HTTP_CLIENT 1
-#include <httplib.h>
-#endif
-
 #include <algorithm>
-#include <condition_variable>
+#include <chrono>
 #include <cstdlib>
-#include <mutex>
 #include <thread>
 
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/io/http-post.h"
 #include "think2sing/io/sqlite-db.h"
 #include "think2sing/io/text-file.h"
 #include "think2sing/reasoning/sing-cot.h"
@@ -34,12 +29,7 @@ std::string fnv1a_hex(std::string_view s) {
 }
 
 std::pair<std::string, std::string> split_url(const std::string& url) {
-  const std::size_t scheme = url.rfind("http://", 0) == 0 ? 7 : url.rfind("https://", 0) == 0 ? 8 : 0;
-  if (scheme == 0) throw UserError(fmt::format("--llm-url '{}': expected an http:// or https:// URL", url));
-  const auto slash = url.find('/', scheme);
-  std::string base = slash == std::string::npos ? url : url.substr(0, slash);
-  std::string path = slash == std::string::npos ? "" : url.substr(slash);
-  while (!path.empty() && path.back() == '/') path.pop_back();
+  auto [base, path] = split_http_url(url, "--llm-url");
   const std::string suffix = "/chat/completions";
   if (path.size() < suffix.size() || path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0) path += suffix;
   return {base, path};
@@ -67,39 +57,9 @@ std::size_t json_depth(std::string_view s) {
   return deepest;
 }
 
-#if defined(T2S_HAVE_HTTP_CLIENT)
-// Shuts the client's socket down when `deadline` passes before the request ends, and again every
-// 50 ms until it does (a stop() that lands before the socket exists cancels nothing). The callbacks
-// bound the body; this bounds the status line and headers too, which a server can trickle one
-// byte at a time forever without tripping the per-read timeout.
-class DeadlineWatchdog {
- public:
-  DeadlineWatchdog(httplib::Client& client, std::chrono::steady_clock::time_point deadline)
-      : thread_([this, &client, deadline]() mutable {
-          std::unique_lock<std::mutex> lock(mutex_);
-          while (!done_cv_.wait_until(lock, deadline, [this] { return done_; })) {
-            client.stop();
-            deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
-          }
-        }) {}
-  ~DeadlineWatchdog() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    done_cv_.notify_one();
-    thread_.join();
-  }
-  DeadlineWatchdog(const DeadlineWatchdog&) = delete;
-  DeadlineWatchdog& operator=(const DeadlineWatchdog&) = delete;
 
- private:
-  std::mutex mutex_;
-  std::condition_variable done_cv_;
-  bool done_ = false;
-  std::thread thread_;  // last: it starts once the members it uses exist
-};
-#endif
+// A chat completion of a few KB is normal; a reply larger than this is a broken server.
+constexpr std::size_t kMaxAnswerBytes = 64u << 20;
 
 }  // namespace
 
@@ -191,7 +151,7 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
       return st.column_text(1);
     }
   }
-#if defined(T2S_HAVE_HTTP_CLIENT)
+  if (!http_client_built()) throw BackendUnavailable("this build of think2sing has no HTTP client (cpp-httplib without OpenSSL)");
   using clock = std::chrono::steady_clock;
   if (!first_) first_ = clock::now();
   const auto deadline = *first_ + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(config_.deadline_s));
@@ -199,69 +159,43 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
   std::string last_problem;
   int tries = 0;
   for (int attempt = 0; attempt <= config_.max_retries; ++attempt) {
-    const double left = std::chrono::duration<double>(deadline - clock::now()).count();
-    if (left <= 0.0) {
+    if (clock::now() >= deadline) {
       last_problem += fmt::format("{}overall deadline of {:.0f} s passed", last_problem.empty() ? "" : "; ", config_.deadline_s);
       break;
     }
     nlohmann::json send = body;
     if (config_.json_mode) send["response_format"] = {{"type", "json_object"}};
-    httplib::Client client(base_);
-    const double t = std::max(0.05, std::min(config_.request_timeout_s, left));
-    const auto sec = static_cast<time_t>(t);
-    const auto usec = static_cast<time_t>((t - static_cast<double>(sec)) * 1e6);
-    client.set_connection_timeout(sec, usec);
-    client.set_read_timeout(sec, usec);
-    client.set_write_timeout(sec, usec);
-    httplib::Headers headers;
-    if (!config_.api_key.empty()) headers.emplace("Authorization", "Bearer " + config_.api_key);
+    HttpPost post{base_, path_, {}, "application/json", send.dump()};
+    if (!config_.api_key.empty()) post.headers.emplace_back("Authorization", "Bearer " + config_.api_key);
     ++requests_;
     ++tries;
-    // The overall deadline holds while the answer arrives too: a server that keeps sending a byte
-    // now and then never trips the read timeout. Answers are capped at kMaxAnswerBytes.
-    constexpr std::size_t kMaxAnswerBytes = 64u << 20;
-    httplib::Request req;
-    req.method = "POST";
-    req.path = path_;
-    req.headers = headers;
-    req.headers.emplace("Content-Type", "application/json");
-    req.body = send.dump();
-    std::string answer;
-    bool too_large = false;
-    req.content_receiver = [&](const char* data, std::size_t n, std::uint64_t, std::uint64_t) {
-      if (answer.size() + n > kMaxAnswerBytes) return !(too_large = true);
-      answer.append(data, n);
-      return clock::now() < deadline;
-    };
-    req.progress = [&](std::uint64_t, std::uint64_t) { return clock::now() < deadline; };
-    httplib::Result res = [&] {
-      DeadlineWatchdog watchdog(client, deadline);
-      return client.send(req);
-    }();
-    if (res) res->body = std::move(answer);
+    const HttpAnswer res = http_post(post, deadline, config_.request_timeout_s, kMaxAnswerBytes);
     bool retry = false;
-    if (!res && too_large) {
-      throw BackendUnavailable(fmt::format("{}{}: the answer is larger than {} MiB", base_, path_, kMaxAnswerBytes >> 20));
-    } else if (!res) {
-      last_problem = fmt::format("cannot reach {}{}: {} (request timeout {:.1f} s)", base_, path_, httplib::to_string(res.error()), t);
+    if (res.outcome == HttpAnswer::Outcome::kTooLarge) {
+      throw BackendUnavailable(fmt::format("{}{}: {}", base_, path_, res.problem));
+    } else if (res.outcome == HttpAnswer::Outcome::kDeadline) {
+      last_problem = fmt::format("{}{}: overall deadline of {:.0f} s passed", base_, path_, config_.deadline_s);
+      break;
+    } else if (res.outcome != HttpAnswer::Outcome::kAnswered) {
+      last_problem = fmt::format("cannot reach {}{}: {}", base_, path_, res.problem);
       retry = true;
-    } else if (res->status == 400 && config_.json_mode && res->body.find("response_format") != std::string::npos) {
+    } else if (res.status == 400 && config_.json_mode && res.body.find("response_format") != std::string::npos) {
       log_warn("{} does not take response_format; asking without JSON mode", base_);
       config_.json_mode = false;
       --attempt;  // not a failure of the server
       continue;
-    } else if (res->status == 429 || res->status >= 500) {
-      last_problem = fmt::format("{}{} answered HTTP {}", base_, path_, res->status);
+    } else if (res.status == 429 || res.status >= 500) {
+      last_problem = fmt::format("{}{} answered HTTP {}", base_, path_, res.status);
       retry = true;
-    } else if (res->status != 200) {
-      throw BackendUnavailable(fmt::format("{}{} answered HTTP {}: {}", base_, path_, res->status, utf8_excerpt(res->body, 300)));
+    } else if (res.status != 200) {
+      throw BackendUnavailable(fmt::format("{}{} answered HTTP {}: {}", base_, path_, res.status, utf8_excerpt(res.body, 300)));
     } else {
-      auto j = json_depth(res->body) > kMaxJsonDepth ? nlohmann::json(nlohmann::json::value_t::discarded)
-                                                     : nlohmann::json::parse(res->body, nullptr, false);
+      auto j = json_depth(res.body) > kMaxJsonDepth ? nlohmann::json(nlohmann::json::value_t::discarded)
+                                                    : nlohmann::json::parse(res.body, nullptr, false);
       if (j.is_discarded() || !j.contains("choices") || !j["choices"].is_array() || j["choices"].empty() ||
           !j["choices"][0].contains("message") || !j["choices"][0]["message"].contains("content") ||
           !j["choices"][0]["message"]["content"].is_string()) {
-        throw BackendUnavailable(fmt::format("{}{}: the answer is not a chat completion: {}", base_, path_, utf8_excerpt(res->body, 200)));
+        throw BackendUnavailable(fmt::format("{}{}: the answer is not a chat completion: {}", base_, path_, utf8_excerpt(res.body, 200)));
       }
       std::string content = j["choices"][0]["message"]["content"].get<std::string>();
       if (cache_) {
@@ -279,9 +213,6 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
     }
   }
   throw BackendUnavailable(fmt::format("LLM request failed after {} tries: {}", tries, last_problem));
-#else
-  throw BackendUnavailable("this build of think2sing has no HTTP client (cpp-httplib without OpenSSL)");
-#endif
 }
 
 }  // namespace t2s

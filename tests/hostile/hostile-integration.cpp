@@ -229,22 +229,22 @@ std::string step_of(const std::string& body) {
   return "?";
 }
 
-// One server for every LLM case; the first path segment of the URL chooses the behaviour.
-class HostileLlm {
+// One server for every LLM and transcription case; the first path segment of the URL chooses the behaviour.
+class HostileServer {
  public:
-  static HostileLlm& get() {
-    static HostileLlm server;
+  static HostileServer& get() {
+    static HostileServer server;
     return server;
   }
   std::string url(const std::string& mode) const { return "http://127.0.0.1:" + std::to_string(port_) + "/" + mode + "/v1"; }
-  ~HostileLlm() {
+  ~HostileServer() {
     stopping_ = true;
     server_.stop();
     thread_.join();
   }
 
  private:
-  HostileLlm() {
+  HostileServer() {
     server_.Post(R"(/([a-z0-9-]+)/v1/chat/completions)", [this](const httplib::Request& req, httplib::Response& res) {
       const std::string mode = req.matches[1];
       const std::string step = step_of(req.body);
@@ -282,6 +282,32 @@ class HostileLlm {
       }
       return answer(kGoodSubs);
     });
+    // The transcription endpoint (analyze --asr-url): the same hostile behaviours, and answers that are not a transcription.
+    server_.Post(R"(/([a-z0-9-]+)/v1/audio/transcriptions)", [this](const httplib::Request& req, httplib::Response& res) {
+      const std::string mode = req.matches[1];
+      if (mode == "never") {
+        for (int i = 0; i < 600 && !stopping_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      } else if (mode == "trickle") {
+        res.set_chunked_content_provider("application/json", [this](std::size_t, httplib::DataSink& sink) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(200));
+          if (stopping_) return false;
+          return sink.write(" ", 1);
+        });
+        return;
+      } else if (mode == "twenty-mb") {
+        return res.set_content("{\"segments\": [" + std::string(20u << 20, ' ') + "]}", "application/json");
+      } else if (mode == "html") {
+        return res.set_content("<html><body>502 Bad Gateway</body></html>", "text/html");
+      } else if (mode == "no-segments") {
+        return res.set_content(R"({"text": "hello"})", "application/json");
+      } else if (mode == "wrong-types") {
+        return res.set_content(R"({"segments": [{"start": "0", "end": [], "text": 7}]})", "application/json");
+      } else if (mode == "binary-500") {
+        res.status = 500;
+        return res.set_content(std::string("\xff\xfe\x00\x01 out of memory \xc3", 20), "application/octet-stream");
+      }
+      res.set_content(R"({"segments": [{"start": 0.2, "end": 1.4, "text": "la la la"}]})", "application/json");
+    });
     port_ = server_.bind_to_any_port("127.0.0.1");
     thread_ = std::thread([this] { server_.listen_after_bind(); });
     while (!server_.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -301,7 +327,7 @@ struct Case {
   int exit_code = 2;
   std::string error;                  // exit 2: a substring of the one error: line
   std::vector<std::string> outputs;   // exit 0: files under {o} that must exist and read back whole
-  std::string llm_mode;               // non-empty: {llm} is the scripted server's URL for this mode
+  std::string server_mode;            // non-empty: {url} is the scripted server's URL for this mode
   double limit_s = 120.0;
   std::string warning;                // non-empty: a substring of a `warning:` line on stderr
 };
@@ -312,7 +338,7 @@ const std::string kAnnotate = "annotate {d}/in.npz -o {o}/subs.srt";
 const std::string kExport = "export {d}/in.npz --format glb -o {o}/head.glb";
 const std::string kAnimateModel = "animate {d}/ok.wav --lyrics {d}/ok.lrc --model {d}/in.t2s --no-video -o {o}";
 const std::string kAnimateSubs = "animate {d}/ok.wav --subtitles {d}/in.srt --no-video -o {o}";
-const std::string kSubtitlesLlm = "subtitles {d}/ok.wav --lyrics {d}/ok.lrc --retrieval none --llm-url {llm} --llm-model m "
+const std::string kSubtitlesLlm = "subtitles {d}/ok.wav --lyrics {d}/ok.lrc --retrieval none --llm-url {url} --llm-model m "
                                   "--llm-timeout 4 --rounds 2 -o {o}/subs.srt --trace {o}/trace.json";
 const std::vector<std::string> kAnalysisFiles = {"analysis.json", "lines.srt", "features.t2sf"};
 const std::vector<std::string> kAnimateFiles = {"analysis.json", "subtitles.srt", "motion.npz", "head.glb", "livelink.csv", "run.json"};
@@ -589,6 +615,19 @@ std::vector<Case> cases() {
   llm("llm-wrong-json-types", "wrong-types");
   llm("llm-utf8-cut-in-quote", "multibyte-cut");
   llm("llm-binary-404", "binary-404");
+
+  // ---- transcription replies (analyze --asr-url): exit 2 naming the server, never a hang
+  auto asr = [&](std::string id, std::string mode, std::string error) {
+    c.push_back({id, base_song, "analyze {d}/ok.wav --asr-url {url} --asr-timeout 4 -o {o}", 2, std::move(error), {}, mode, 60.0, ""});
+  };
+  asr("asr-never-answers", "never", "no whole answer within --asr-timeout 4 s");
+  asr("asr-answer-never-finishes", "trickle", "no whole answer within --asr-timeout 4 s");
+  asr("asr-20-mb-answer", "twenty-mb", "the answer is larger than 16 MiB");
+  asr("asr-html-body", "html", "the transcription is not valid JSON");
+  asr("asr-no-segments", "no-segments", "has no \"segments\"");
+  asr("asr-wrong-json-types", "wrong-types", "lacks numeric start/end or text");
+  asr("asr-binary-500", "binary-500", "answered HTTP 500");
+  c.push_back({"asr-answers", base_song, "analyze {d}/ok.wav --asr-url {url} --asr-timeout 4 -o {o}", 0, "", kAnalysisFiles, "fine", 60.0, ""});
   return c;
 }
 
@@ -610,7 +649,7 @@ TEST_P(Hostile, FailsCleanlyOrGivesAValidResult) {
   const bool file_output = c.args.find("{o}/") != std::string::npos;
   if (file_output) fs::create_directories(out);
   std::map<std::string, std::string> values = {{"{d}", d.string()}, {"{o}", out.string()}};
-  if (!c.llm_mode.empty()) values["{llm}"] = HostileLlm::get().url(c.llm_mode);
+  if (!c.server_mode.empty()) values["{url}"] = HostileServer::get().url(c.server_mode);
   const std::string args = substitute("--threads 1 " + c.args, values);
   const auto r = test::run_hostile(test::split_args(args), d / "log", c.limit_s,
                                    {{"THINK2SING_LLM_CACHE", (d / "llm-cache.sqlite").string()}});

@@ -311,7 +311,7 @@ TEST(LlmBackend, HeadersTrickledForeverStopAtTheOverallDeadline) {
     client.chat({{"user", "hello"}});
     FAIL() << "a never-ending answer was accepted";
   } catch (const BackendUnavailable& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot reach"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("overall deadline of 1 s passed"), std::string::npos) << e.what();
   }
   // Unbounded before the watchdog; the request's own timeout (30 s) is far off.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);

@@ -2,10 +2,11 @@
 // Client of an OpenAI-compatible transcription endpoint (`POST /v1/audio/transcriptions`,
 // multipart upload, response_format=verbose_json), as served by whisper.cpp's server,
 // faster-whisper servers and OpenAI. The audio is sent as 16 kHz mono 16-bit WAV, whatever
-// the input format. Uses Debian's cpp-httplib (built with OpenSSL, so https works too); a
-// build without its pkg-config flags has no client and transcribe_audio throws NotImplementedError.
+// the input format. The request is io/http-post.h's, as the LLM client's: `timeout_s` bounds the
+// whole exchange (connect, upload, answer) and the answer is capped at kMaxTranscriptionBytes.
 //
 // Thread-safe (no shared state).
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -18,8 +19,10 @@ struct AsrConfig {
   std::string model = "whisper-1";
   std::string api_key;         // sent as "Authorization: Bearer ..." when non-empty
   std::string language;        // ISO-639-1 hint, empty = auto
-  double timeout_s = 300.0;
+  double timeout_s = 300.0;    // the whole request, answer included (--asr-timeout)
 };
+
+inline constexpr std::size_t kMaxTranscriptionBytes = 16u << 20;  // a 3-hour song's verbose_json is ~2 MB
 
 // Transcribes `audio` and returns its segments as timed lines (format kSrt, sorted by start).
 // Throws UserError when the URL is not http(s)://, the server cannot be reached, answers with an
