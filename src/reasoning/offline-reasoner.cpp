@@ -105,6 +105,25 @@ void compose_region(const AnalyzedLine& l, int line, Region region, Emotion emot
   }
 }
 
+// An exemplar's event warped onto a shorter line can come out shorter than the format's minimum
+// for its region (a neck turn under 0.5 s): it grows to that minimum around its centre, inside the
+// clip and short of the region's next event, so the draft keeps the format and validation need not
+// send the line back for it. One that has no room stays as it is (the rounds repair it).
+void meet_minimum_durations(std::vector<MotionSubtitle>& events, double clip_end) {
+  const ValidationRules rules;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    auto& s = events[i];
+    const double need = rules.min_duration(s.region);
+    if (s.end - s.start >= need) continue;
+    const double lo = i > 0 ? events[i - 1].end : 0.0;
+    const double hi = std::min(i + 1 < events.size() ? events[i + 1].start : clip_end, clip_end > 0.0 ? clip_end : 1e30);
+    if (hi - lo < need) continue;
+    const double start = std::clamp(0.5 * (s.start + s.end) - 0.5 * need, lo, hi - need);
+    s.start = start;
+    s.end = start + need;
+  }
+}
+
 // Timing findings (too short, overlapping, outside the clip) are fixed by constraint repair and
 // keep the exemplar; the others (vocabulary, flickers, long closures, ...) take the next-best one.
 bool needs_other_exemplar(const Feedback& fb, int line, Region region) {
@@ -209,6 +228,7 @@ class OfflineReasoner final : public SingCotBackend {
           events.push_back(std::move(s));
         }
         if (lexical || region == Region::kNeck) {
+          meet_minimum_durations(events, in.duration);
           for (auto& s : events) d.subtitles.push_back(std::move(s));
         } else {
           compose_region(l, line, region, emotion, arousal_.at(i), std::move(events), in.singing, balancer, previous[r], d.subtitles);

@@ -166,20 +166,20 @@ TEST(OfflineReasoner, FeedbackMovesARegionToItsNextBestExemplar) {
   EXPECT_TRUE(validate_subtitles(r.subtitles, ValidationRules{13.0}).empty());
 }
 
-// A 0.6 s eyes event of a 10 s line is 0.3 s on a 5 s line: round 1 fails ("too_short"), round 2
-// keeps the exemplar and repairs the timing to the 0.5 s minimum.
-TEST(OfflineReasoner, FeedbackRepairsTooShortEvents) {
+// A 0.6 s eyes event of a 10 s line is 0.3 s on a 5 s line, under the 0.5 s minimum: the draft
+// grows it to the minimum around its centre (1.65 s), so round 1 passes with the exemplar's meaning.
+// (On the issue-19 corpus every round 1 failed on warped neck turns this way: pass@1 was 0.)
+TEST(OfflineReasoner, TheDraftGrowsAWarpedEventToItsRegionsMinimum) {
   AgraIndex index = feedback_index("offline-feedback-repair", {2.0, 2.6, Region::kEyes, "The eyes close.", 0},
                                    {2.0, 6.0, Region::kEyes, "The eyes widen.", 0});
   const auto in = one_line(0.5, 5.5, 6.0);
   auto backend = make_offline_reasoner();
   auto r = run_sing_cot(in, &index, *backend, SingCotOptions{});
-  EXPECT_EQ(r.passed_round, 2);
-  EXPECT_NE(r.trace["rounds"][1]["feedback"].get<std::string>().find("too_short"), std::string::npos);
+  EXPECT_EQ(r.passed_round, 1) << r.trace["rounds"][0]["validation"].dump();
   ASSERT_EQ(r.subtitles.size(), 1u);
   EXPECT_EQ(parse_meaning(Region::kEyes, r.subtitles[0].description), parse_meaning(Region::kEyes, "The eyes close."));
-  EXPECT_NEAR(r.subtitles[0].start, 1.5, 1e-9);
-  EXPECT_NEAR(r.subtitles[0].end, 2.0, 1e-5);
+  EXPECT_NEAR(r.subtitles[0].start, 1.4, 1e-9);
+  EXPECT_NEAR(r.subtitles[0].end, 1.9, 1e-9);
   EXPECT_TRUE(validate_subtitles(r.subtitles, ValidationRules{6.0}).empty());
 }
 
