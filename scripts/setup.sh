@@ -18,6 +18,8 @@ PACKAGES=(
   libsndfile1-dev libsamplerate0-dev libaubio-dev libfftw3-dev librubberband-dev sox
   # video
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  # captions in any language: FreeType and DejaVu Sans
+  libfreetype-dev fonts-dejavu-core
   # storage, HTTP, JSON, CLI, formatting, linear algebra, compression
   libsqlite3-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libeigen3-dev zlib1g-dev

@@ -115,6 +115,11 @@ nlohmann::json WeightFit::report() const {
           {"f1_default_weights", regions(default_f1)},
           {"f1_fitted", regions(fitted_f1)},
           {"f1_lyrics_only", regions(lyrics_f1)},
+          {"heldout", {{"protocol", "training songs the fit did not query, same protocol"},
+                       {"clips", heldout_clips},
+                       {"f1_fitted", regions(heldout_fitted_f1)},
+                       {"f1_default_weights", regions(heldout_default_f1)},
+                       {"f1_lyrics_only", regions(heldout_lyrics_f1)}}},
           {"steps", steps}};
 }
 
@@ -146,14 +151,22 @@ std::array<double, 4> region_f1(const std::array<EventCounts, 4>& counts) {
 }  // namespace
 
 WeightFit fit_agra_weights(const fs::path& data_dir, const AgraIndex& index, const SingCotOptions& sing_cot, const Progress& progress) {
-  std::vector<Query> queries = split_queries(data_dir, "train", index);
-  if (queries.size() > kMaxFitQueries) {
-    std::vector<Query> spread;
-    for (std::size_t k = 0; k < kMaxFitQueries; ++k) spread.push_back(std::move(queries[k * queries.size() / kMaxFitQueries]));
-    queries = std::move(spread);
+  // The fit's queries and the held-out songs that check it. A split larger than the fit's cap
+  // already leaves songs out: the fit takes kMaxFitQueries spread over it, the check up to
+  // kMaxHeldOutQueries of the rest. A smaller one gives every fourth song to the check.
+  std::vector<Query> all = split_queries(data_dir, "train", index), queries, heldout;
+  std::vector<bool> fits(all.size(), false);
+  if (all.size() >= kMaxFitQueries + kMinHeldOutQueries) {
+    for (std::size_t k = 0; k < kMaxFitQueries; ++k) fits[k * all.size() / kMaxFitQueries] = true;
+  } else {
+    for (std::size_t k = 0; k < all.size(); ++k) fits[k] = k % 4 != 3 || all.size() < 4;
   }
+  std::vector<Query> rest;
+  for (std::size_t k = 0; k < all.size(); ++k) (fits[k] ? queries : rest).push_back(std::move(all[k]));
+  for (std::size_t k = 0; k < std::min(rest.size(), kMaxHeldOutQueries); ++k)
+    heldout.push_back(std::move(rest[k * rest.size() / std::min(rest.size(), kMaxHeldOutQueries)]));
   constexpr int kSweeps = 2;
-  const auto total = static_cast<std::int64_t>(2 + kSweeps * (kTerms.size() * (kGrid.size() + 1) + kScale.size() + 1));
+  const auto total = static_cast<std::int64_t>(2 + kSweeps * (kTerms.size() * (kGrid.size() + 1) + kScale.size() + 1) + 3);
   WeightFit fit;
   fit.clips = static_cast<int>(queries.size());
   fit.steps = nlohmann::json::array();
@@ -208,6 +221,19 @@ WeightFit fit_agra_weights(const fs::path& data_dir, const AgraIndex& index, con
   }
   fit.best = w;
   fit.fitted_f1 = region_f1(current);
+  // The check: the same protocol on songs the fit never saw.
+  fit.heldout_clips = static_cast<int>(heldout.size());
+  if (!heldout.empty()) {
+    SingCotOptions o = sing_cot;
+    o.retrieval = RetrievalMode::kAgra;
+    o.weights = w;
+    fit.heldout_fitted_f1 = region_f1(score(heldout, index, o, true, "agra").counts);
+    o.weights = AgraWeights{};
+    fit.heldout_default_f1 = region_f1(score(heldout, index, o, true, "agra").counts);
+    o.retrieval = RetrievalMode::kLyrics;
+    o.weights.reset();
+    fit.heldout_lyrics_f1 = region_f1(score(heldout, index, o, true, "lyrics").counts);
+  }
   progress(total, total);
   return fit;
 }

@@ -193,6 +193,61 @@ int draw_caption_text(RgbImage& image, int x, int y, std::string_view text, int 
   return x;
 }
 
+CaptionFont CaptionFont::standard(int scale) { return CaptionFont(CaptionTypeface::standard(), scale); }
+CaptionFont CaptionFont::bitmap(int scale) { return CaptionFont(nullptr, scale); }
+
+std::string CaptionFont::printable(std::string_view utf8) const {
+  if (!face_) return caption_printable(utf8);
+  std::u32string kept;
+  for (char32_t c : decode_utf8(utf8)) {
+    if (c == U'\t') kept.push_back(U' ');
+    else if (c >= 0x20 && c != 0x7f && !(c >= 0x80 && c < 0xa0)) kept.push_back(face_->covers(c) ? c : U'?');
+  }
+  std::string out;  // back to UTF-8
+  for (char32_t c : kept) {
+    if (c < 0x80) {
+      out.push_back(static_cast<char>(c));
+    } else if (c < 0x800) {
+      out.push_back(static_cast<char>(0xc0 | (c >> 6)));
+      out.push_back(static_cast<char>(0x80 | (c & 0x3f)));
+    } else if (c < 0x10000) {
+      out.push_back(static_cast<char>(0xe0 | (c >> 12)));
+      out.push_back(static_cast<char>(0x80 | ((c >> 6) & 0x3f)));
+      out.push_back(static_cast<char>(0x80 | (c & 0x3f)));
+    } else {
+      out.push_back(static_cast<char>(0xf0 | (c >> 18)));
+      out.push_back(static_cast<char>(0x80 | ((c >> 12) & 0x3f)));
+      out.push_back(static_cast<char>(0x80 | ((c >> 6) & 0x3f)));
+      out.push_back(static_cast<char>(0x80 | (c & 0x3f)));
+    }
+  }
+  return out;
+}
+
+int CaptionFont::width(std::string_view utf8) const {
+  if (!face_) return caption_text_width(utf8, scale_);
+  return face_->width(decode_utf8(printable(utf8)), em());
+}
+
+std::string CaptionFont::fit(std::string_view utf8, int max_width) const {
+  if (!face_) return fit_caption_text(utf8, max_width, scale_);
+  std::string s = printable(utf8);
+  if (width(s) <= max_width) return s;
+  auto pop_code_point = [&] {
+    while (!s.empty() && (static_cast<unsigned char>(s.back()) & 0xc0) == 0x80) s.pop_back();
+    if (!s.empty()) s.pop_back();
+  };
+  while (!s.empty() && width(s + "...") > max_width) pop_code_point();
+  if (const auto space = s.rfind(' '); space != std::string::npos && space >= s.size() / 2) s.resize(space);
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return width(s + "...") <= max_width ? s + "..." : std::string();
+}
+
+int CaptionFont::draw(RgbImage& image, int x, int y, std::string_view utf8, Rgb8 color) const {
+  if (!face_) return draw_caption_text(image, x, y, utf8, scale_, color);
+  return face_->draw(image, x, y + 7 * scale_, decode_utf8(printable(utf8)), em(), color);
+}
+
 void darken_rect(RgbImage& image, int x0, int y0, int x1, int y1, float opacity) {
   x0 = std::max(0, x0);
   y0 = std::max(0, y0);

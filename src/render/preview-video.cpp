@@ -79,6 +79,7 @@ std::array<const MotionSubtitle*, 4> current_subtitles(const std::vector<MotionS
 }
 
 void draw_subtitle_captions(RgbImage& frame, const std::array<const MotionSubtitle*, 4>& current, int scale) {
+  const CaptionFont font = CaptionFont::standard(scale);
   const int line = kCaptionLineHeight * scale, pad = 4 * scale, margin = 6 * scale;
   int lines = 0;
   for (const auto* s : current) lines += s ? 1 : 0;
@@ -87,25 +88,26 @@ void draw_subtitle_captions(RgbImage& frame, const std::array<const MotionSubtit
     const MotionSubtitle* s = current[static_cast<std::size_t>(r)];
     if (!s) continue;
     const std::string prefix = std::string(region_name(r)) + ": ";
-    const int prefix_w = caption_text_width(prefix + "x", scale) - caption_text_width("x", scale);
-    const std::string text = fit_caption_text(s->description, frame.width - 2 * margin - 2 * pad - prefix_w, scale);
-    const int w = prefix_w + caption_text_width(text, scale);
+    const int prefix_w = font.width(prefix + "x") - font.width("x");
+    const std::string text = font.fit(s->description, frame.width - 2 * margin - 2 * pad - prefix_w);
+    const int w = prefix_w + font.width(text);
     const int x = (frame.width - w) / 2;
     darken_rect(frame, x - pad, y, x + w + pad, y + line, kBackdropOpacity);
     const int ty = y + scale;  // one spacing row above the glyphs
-    const int tx = draw_caption_text(frame, x, ty, prefix, scale, kRegionColors[static_cast<std::size_t>(r)]);
-    draw_caption_text(frame, tx, ty, text, scale, kCaptionText);
+    const int tx = font.draw(frame, x, ty, prefix, kRegionColors[static_cast<std::size_t>(r)]);
+    font.draw(frame, tx, ty, text, kCaptionText);
     y += line;
   }
 }
 
 void draw_panel_label(RgbImage& frame, int panel_x, int panel_width, const std::string& label, int scale) {
   if (label.empty()) return;
+  const CaptionFont font = CaptionFont::standard(scale);
   const int line = kCaptionLineHeight * scale, pad = 4 * scale, margin = 6 * scale;
-  const std::string text = fit_caption_text(label, panel_width - 2 * margin - 2 * pad, scale);
-  const int x = panel_x + margin + pad, w = caption_text_width(text, scale);
+  const std::string text = font.fit(label, panel_width - 2 * margin - 2 * pad);
+  const int x = panel_x + margin + pad, w = font.width(text);
   darken_rect(frame, x - pad, margin, x + w + pad, margin + line, kBackdropOpacity);
-  draw_caption_text(frame, x, margin + scale, text, scale, kLabelText);
+  font.draw(frame, x, margin + scale, text, kLabelText);
 }
 
 PreviewFrameRenderer::PreviewFrameRenderer(const HeadModel& head, const MotionSequence& motion,

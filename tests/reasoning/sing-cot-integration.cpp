@@ -82,7 +82,7 @@ TEST_F(SingCotCorpus, IndexBuildFitsTheAgraWeightsByLeaveOneSongOut) {
   AgraIndex index(root / "data" / "agra.sqlite");
   ASSERT_TRUE(index.tuned());
   EXPECT_NE(index.weights(), AgraWeights{});
-  // The fit's own evidence, stored with the weights: cross-validated F1 on the training split.
+  // The fit's own evidence, stored with the weights: leave-one-song-out F1 on the training split.
   Database db(root / "data" / "agra.sqlite", false);
   auto st = db.prepare("SELECT value FROM agra_meta WHERE key = 'weights_report'");
   ASSERT_TRUE(st.step());
@@ -91,7 +91,19 @@ TEST_F(SingCotCorpus, IndexBuildFitsTheAgraWeightsByLeaveOneSongOut) {
             << ", lyrics-only " << report["f1_lyrics_only"]["mean"] << "\n";
   EXPECT_GT(report["f1_fitted"]["mean"].get<double>(), report["f1_default_weights"]["mean"].get<double>());
   EXPECT_GT(report["f1_fitted"]["mean"].get<double>(), report["f1_lyrics_only"]["mean"].get<double>());
-  EXPECT_EQ(report["clips"].get<std::size_t>(), dataset_clips(root / "data", "train").size());
+  // Those figures are measured on the queries the fit maximised. The check is on the training songs
+  // it left out (every fourth of this small split). Measured: in-sample fitted 0.329 against
+  // untuned 0.253; held out (5 songs) fitted 0.229, untuned 0.233, lyrics-only 0.224. So on a
+  // 15-song fit the gain is the fit's own: out of sample the fitted weights still beat lyrics-only
+  // retrieval and stay within 0.02 of the untuned ones, which is what this asserts.
+  const auto& held = report["heldout"];
+  const std::size_t train = dataset_clips(root / "data", "train").size();
+  EXPECT_EQ(held["clips"].get<std::size_t>(), train / 4);
+  EXPECT_EQ(report["clips"].get<std::size_t>() + held["clips"].get<std::size_t>(), train);
+  std::cout << "held-out songs (" << held["clips"] << "): fitted " << held["f1_fitted"]["mean"] << ", untuned "
+            << held["f1_default_weights"]["mean"] << ", lyrics-only " << held["f1_lyrics_only"]["mean"] << "\n";
+  EXPECT_GT(held["f1_fitted"]["mean"].get<double>(), held["f1_lyrics_only"]["mean"].get<double>());
+  EXPECT_GT(held["f1_fitted"]["mean"].get<double>(), held["f1_default_weights"]["mean"].get<double>() - 0.02);
   // The protocol is reproducible: refitting gives the same weights.
   const WeightFit again = fit_agra_weights(root / "data", index, SingCotOptions{});
   EXPECT_EQ(again.best, index.weights());

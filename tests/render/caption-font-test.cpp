@@ -1,7 +1,9 @@
-// The built-in caption font: every printable ASCII character has a glyph, nothing else has one.
+// The built-in caption font: every printable ASCII character has a glyph, nothing else has one;
+// the TrueType caption font (DejaVu Sans): text in any language the face covers (issue 21.9).
 #include <gtest/gtest.h>
 
 #include <set>
+#include <string>
 
 #include "think2sing/render/caption-font.h"
 
@@ -80,6 +82,63 @@ TEST(CaptionFont, DarkenRectIsClippedAndProportional) {
   EXPECT_EQ(img.at(0, 0)[0], 200);
   EXPECT_EQ(img.at(1, 3)[1], 100);
   EXPECT_EQ(img.at(2, 2)[2], 200);
+}
+
+TEST(CaptionTypeface, DecodesUtf8WithEachBadByteAReplacement) {
+  EXPECT_EQ(decode_utf8("a\xc3\xaf\xe2\x86\x92\xf0\x9f\x8e\xb5"), (std::u32string{U'a', 0xef, 0x2192, 0x1f3b5}));
+  EXPECT_EQ(decode_utf8("\xff" "b"), (std::u32string{0xfffd, U'b'}));
+  EXPECT_EQ(decode_utf8("\xc3"), std::u32string{0xfffd});            // cut short
+  EXPECT_EQ(decode_utf8("\xc0\xaf"), (std::u32string{0xfffd, 0xfffd}));  // overlong '/'
+  EXPECT_EQ(decode_utf8("\xed\xa0\x80"), (std::u32string{0xfffd, 0xfffd, 0xfffd}));  // a surrogate
+}
+
+// Setup installs fonts-dejavu-core: the standard caption font is TrueType there.
+TEST(CaptionFont, TheStandardFontDrawsAccentsAndSymbolsAsWritten) {
+  const CaptionFont font = CaptionFont::standard(2);
+  ASSERT_TRUE(font.truetype()) << "no caption face: install fonts-dejavu-core";
+  // What the bitmap font turned into '?' is kept; what DejaVu lacks (CJK) is '?', controls dropped.
+  EXPECT_EQ(font.printable("na\xc3\xafve \xe2\x86\x92 \xc3\xa9l\xc3\xa8ve\tok\n"), "na\xc3\xafve \xe2\x86\x92 \xc3\xa9l\xc3\xa8ve ok");
+  EXPECT_EQ(font.printable("\xe6\xad\x8c x"), "? x");
+  EXPECT_EQ(CaptionFont::bitmap(2).printable("na\xc3\xafve"), "na?ve");
+  // An accented letter is drawn with its accent: more ink above the x-height than the plain letter.
+  auto ink_above = [&](const std::string& text) {
+    RgbImage img(60, 30);
+    font.draw(img, 2, 2, text, {255, 255, 255});
+    int n = 0;
+    for (int y = 0; y < 2 + 2 * 3; ++y)
+      for (int x = 0; x < img.width; ++x) n += img.at(x, y)[0] > 64;
+    return n;
+  };
+  EXPECT_GT(ink_above("\xc3\xa9"), ink_above("e") + 3);
+  // Two different non-ASCII letters draw different pixels (not one '?' for both).
+  auto drawn = [&](const std::string& text) {
+    RgbImage img(40, 30);
+    font.draw(img, 2, 2, text, {255, 255, 255});
+    return img.pixels;
+  };
+  EXPECT_NE(drawn("\xc3\xb1"), drawn("\xc3\xbc"));  // n-tilde, u-umlaut
+  EXPECT_NE(drawn("\xce\xb1"), drawn("?"));            // Greek alpha
+  // The glyphs stay inside the caption line: text top at y, line of kCaptionLineHeight * scale.
+  RgbImage img(200, 40);
+  const int y = 10, end = font.draw(img, 0, y, "\xc3\x89g\xc3\xa7yp \xe2\x86\x92", {255, 255, 255});
+  EXPECT_EQ(end, font.width("\xc3\x89g\xc3\xa7yp \xe2\x86\x92"));
+  for (int py = 0; py < img.height; ++py)
+    for (int px = 0; px < img.width; ++px)
+      if (img.at(px, py)[0] > 64) {
+        EXPECT_TRUE(py >= y - 2 && py < y - 2 + kCaptionLineHeight * 2) << px << "," << py;
+      }
+}
+
+TEST(CaptionFont, TheStandardFontFitsAtACodePoint) {
+  const CaptionFont font = CaptionFont::standard(1);
+  ASSERT_TRUE(font.truetype());
+  const std::string text = "\xc3\xa9l\xc3\xa8ve \xc3\xa9l\xc3\xa8ve \xc3\xa9l\xc3\xa8ve \xc3\xa9l\xc3\xa8ve";
+  EXPECT_EQ(font.fit(text, 1000), text);
+  for (int w = 10; w < font.width(text); w += 3) {
+    const std::string fitted = font.fit(text, w);
+    EXPECT_LE(font.width(fitted), w);
+    for (char32_t c : decode_utf8(fitted)) EXPECT_NE(c, 0xfffd) << "cut inside a code point at width " << w;
+  }
 }
 
 }  // namespace

@@ -49,8 +49,12 @@ std::string ablation_markdown(const std::vector<AblationRow>& rows);
 struct WeightFit {
   AgraWeights best;
   std::array<double, 4> default_f1{}, fitted_f1{}, lyrics_f1{};  // per region, the same protocol
-  int clips = 0;
+  int clips = 0;          // the fit's queries
   int settings = 0;       // weight settings scored
+  // The check on training songs the fit did not query (report()["heldout"]): the fit's F1 above is
+  // measured on the queries it maximised, these are not.
+  int heldout_clips = 0;
+  std::array<double, 4> heldout_fitted_f1{}, heldout_default_f1{}, heldout_lyrics_f1{};
   nlohmann::json steps;   // the accepted coordinate moves: [{"region", "term", "f1", "sweep"}]
   static double mean(const std::array<double, 4>& f1);
   nlohmann::json report() const;
@@ -62,8 +66,13 @@ struct WeightFit {
 // at once, and a region moves to a value only when its event F1 rises by more than two matched
 // events' worth (noise guard). Two sweeps from the defaults. Progress: settings scored.
 // At most kMaxFitQueries training clips query (evenly spread over the split, in order), so the fit
-// grows with the index, not with its square: each query searches every line of the index.
+// grows with the index, not with its square: each query searches every line of the index. Songs
+// the fit does not query (the rest of a large split, every fourth song of one with fewer than
+// kMaxFitQueries + kMinHeldOutQueries) check it: up to kMaxHeldOutQueries of them score the fitted,
+// untuned and lyrics-only settings.
 inline constexpr std::size_t kMaxFitQueries = 80;
+inline constexpr std::size_t kMinHeldOutQueries = 20;
+inline constexpr std::size_t kMaxHeldOutQueries = 40;
 WeightFit fit_agra_weights(const std::filesystem::path& data_dir, const AgraIndex& index, const SingCotOptions& sing_cot,
                            const Progress& progress = {});
 
