@@ -29,7 +29,8 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # the synthetic corpus: singing voices, the CMU pronouncing dictionary, and a General MIDI band
   festival festvox-kallpc16k festvox-kdlpc16k festlex-cmu fluidsynth timgm6mb-soundfont
-  # glTF export checks (tests/export/js: glTF-Validator, three.js in headless Chromium; node >= 20)
+  # glTF export checks (tests/export/js: glTF-Validator, three.js in headless Chromium; node >= 18,
+  # so Debian's own nodejs 18 does: playwright-core is pinned to 1.61, the last for node 18)
   nodejs chromium
 )
 
@@ -75,6 +76,14 @@ if [ "${#missing[@]}" -gt 0 ]; then
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
 else
   echo "setup: all ${#PACKAGES[@]} packages present" >&2
+fi
+
+# npm: NodeSource's nodejs (node 20+) bundles it; Debian's nodejs 18 does not, and its `npm`
+# package conflicts with NodeSource's, so it is added only where the command is missing.
+if ! command -v npm >/dev/null 2>&1; then
+  echo "setup: installing Debian's npm (nodejs $(node --version 2>/dev/null) has none)" >&2
+  as_root apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq npm
 fi
 
 # Prefer OpenBLAS (OpenMP) over the reference BLAS that libtorch's dependencies may pull in.
