@@ -79,10 +79,10 @@ if reg and cot and reg["lve_mm"] < cot["lve_mm"]:
         "error also carries the spread of plausible motions. On this synthetic corpus the performer's mouth and "
         "jaw follow the audio closely, so the mean is a strong answer. The regressor's motion is damped: Freeze "
         f"{reg['freeze_rate_percent']:.1f} % vs {cot['freeze_rate_percent']:.1f} % (GT {reg['gt_freeze_rate_percent']:.1f} %), "
-        f"upper-face dynamics FDD {reg['fdd_paper']:.1f} vs {cot['fdd_paper']:.1f} (10⁻² mm², 0 = the GT's), and it "
-        "does not follow the subtitles (adherence F1 "
-        f"{reg['adherence']['mean_f1'] if reg.get('adherence') else float('nan'):.3f} vs "
-        f"{cot['adherence']['mean_f1'] if cot.get('adherence') else float('nan'):.3f}). The paper compares on real singing "
+        f"upper-face dynamics FDD {reg['fdd_paper']:.1f} vs {cot['fdd_paper']:.1f} (10⁻² mm², 0 = the GT's), and "
+        "its adherence F1 to the GT subtitles, which both were given, is "
+        f"{reg['adherence']['mean_f1'] if reg.get('adherence') else float('nan'):.3f} vs full "
+        f"{gt['adherence']['mean_f1'] if gt and gt.get('adherence') else float('nan'):.3f}. The paper compares on real singing "
         "(SingMoSub), which we cannot reproduce here.")
 
 
