@@ -28,6 +28,7 @@ namespace t2s {
 namespace {
 
 constexpr int kSampleRate = 16000;
+constexpr double kACappellaShare = 1.0 / 8.0;  // songs without a band
 
 std::uint64_t song_seed(std::uint64_t seed, int index) {
   std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(index) + 0x632BE59BD9B4E019ull;
@@ -123,12 +124,18 @@ void write_clip(const CorpusOptions& o, int index, const std::map<std::string, P
   if (peak > 0.95f)
     for (auto& v : vocal) v *= 0.95f / peak;
   write_wav(tmp_dir / "vocal.wav", vocal, kSampleRate);
-  // The band, and the voice 3-15 dB above it (three songs in four) or below it, in a room.
-  const Arrangement band = arrange_band(score, timing, rng);
+  // The band, and the voice 3-15 dB above it (three songs in four) or below it, in a room; one song in
+  // kACappellaShare sings alone in the room (users bring a-cappella recordings too, and a model that
+  // never heard a voice without a band lost the jaw-voicing link on them).
   std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const bool a_cappella = u01(rng) < kACappellaShare;
+  const Arrangement band = a_cappella ? Arrangement{} : arrange_band(score, timing, rng);
   const double level = (3.0 + 12.0 * u01(rng)) * (u01(rng) < 0.75 ? 1.0 : -1.0);
   const double reverb = 0.05 + 0.25 * u01(rng);
-  const Mix mix = mix_tracks(vocal, render_soundfont(band.midi, kSampleRate, timing.duration, tmp_dir), level, reverb);
+  StereoAudio backing;
+  backing.sample_rate = kSampleRate;
+  if (!a_cappella) backing = render_soundfont(band.midi, kSampleRate, timing.duration, tmp_dir);
+  const Mix mix = mix_tracks(vocal, backing, level, reverb);
   write_wav(tmp_dir / "mix.wav", mix.interleaved, kSampleRate, 2);
   write_file_atomic(tmp_dir / "lyrics.lrc", write_lrc(score_lyrics(score)));
   MotionSequence motion = perform(score, timing, vocal, kSampleRate, singer, head, rng);
@@ -138,11 +145,15 @@ void write_clip(const CorpusOptions& o, int index, const std::map<std::string, P
   meta["song_id"] = name;
   meta["singer_id"] = singer.name;
   meta["voice"] = singer.voice_name;
-  meta["band"] = {{"style", band.style},
-                  {"programs", {{"chords", band.chord_program}, {"bass", band.bass_program}, {"lead", band.lead_program}}},
-                  {"soundfont", find_soundfont().filename().string()},
-                  {"voice_over_band_db", std::round(level * 10.0) / 10.0},
-                  {"voice_reverb", std::round(reverb * 100.0) / 100.0}};
+  if (a_cappella) {
+    meta["band"] = {{"style", "a-cappella"}, {"voice_reverb", std::round(reverb * 100.0) / 100.0}};
+  } else {
+    meta["band"] = {{"style", band.style},
+                    {"programs", {{"chords", band.chord_program}, {"bass", band.bass_program}, {"lead", band.lead_program}}},
+                    {"soundfont", find_soundfont().filename().string()},
+                    {"voice_over_band_db", std::round(level * 10.0) / 10.0},
+                    {"voice_reverb", std::round(reverb * 100.0) / 100.0}};
+  }
   if (o.lyric_disjoint) meta["split"] = test_song ? "test" : "train";
   meta["tempo_bpm"] = score.bpm;
   meta["beats_per_bar"] = score.beats_per_bar;

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""The real-song figures of issue 19 on the development set (tests/data/real/): each recording is
+animated (`think2sing animate --no-video`, seed 0, its lyrics when known) and the jaw opening
+(motion.npz jaw_pose, first axis, radians) is compared with the hand-checked stretches of NAME.json:
+
+  band recordings:        jaw std inside the voiced stretches / std inside the instrumental ones (target >= 2)
+  a-cappella recordings:  Pearson r of the opening with the voiced indicator (>= 0.5), and the mean
+                          opening in voiced frames / in the silent gaps (>= 2)
+
+  scripts/dev-set-figures.py BINARY WORK_DIR [ANIMATE_ARGS...]   e.g. --separate-vocals, --model M
+Prints a markdown table on stdout."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+binary, work = sys.argv[1], Path(sys.argv[2])
+extra = sys.argv[3:]
+real = Path(__file__).resolve().parent.parent / "tests" / "data" / "real"
+work.mkdir(parents=True, exist_ok=True)
+
+
+def inside(t, stretches):
+    return np.array([any(a <= x < b for a, b in stretches) for x in t])
+
+
+print("| recording | accompaniment | figure | value | target |\n| --- | --- | --- | --- | --- |")
+for meta_path in sorted(real.glob("*.json")):
+    name = meta_path.stem
+    meta = json.loads(meta_path.read_text())
+    out = work / name
+    args = [binary, "-q", "--threads", "1", "animate", str(real / f"{name}.flac"), "--seed", "0", "--no-video", "-o", str(out)]
+    lyrics = real / f"{name}.txt"
+    if lyrics.exists() and lyrics.read_text().strip():
+        args += ["--lyrics", str(lyrics)]
+    subprocess.run(args + extra, check=True)
+    m = np.load(out / "motion.npz")
+    jaw = np.abs(m["jaw_pose"][:, 0].astype(np.float64))
+    t = np.arange(len(jaw)) / float(m["fps"])
+    voiced = inside(t, meta["voiced"])
+    if meta["accompaniment"] == "band":
+        instrumental = inside(t, meta["instrumental"])
+        ratio = jaw[voiced].std() / max(jaw[instrumental].std(), 1e-9)
+        print(f"| {name} | band | jaw std sung / instrumental | {ratio:.2f} | >= 2 |")
+    else:
+        gaps = inside(t, meta["silence"])
+        r = np.corrcoef(jaw, voiced.astype(np.float64))[0, 1]
+        ratio = jaw[voiced].mean() / max(jaw[gaps].mean(), 1e-9) if gaps.any() else float("nan")
+        print(f"| {name} | a-cappella | jaw-voicing r | {r:.2f} | >= 0.5 |")
+        print(f"| {name} | a-cappella | jaw opening voiced / gaps | {ratio:.2f} | >= 2 |")
