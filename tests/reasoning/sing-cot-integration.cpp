@@ -92,18 +92,21 @@ TEST_F(SingCotCorpus, IndexBuildFitsTheAgraWeightsByLeaveOneSongOut) {
   EXPECT_GT(report["f1_fitted"]["mean"].get<double>(), report["f1_default_weights"]["mean"].get<double>());
   EXPECT_GT(report["f1_fitted"]["mean"].get<double>(), report["f1_lyrics_only"]["mean"].get<double>());
   // Those figures are measured on the queries the fit maximised. The check is on the training songs
-  // it left out (every fourth of this small split). Measured: in-sample fitted 0.329 against
-  // untuned 0.253; held out (5 songs) fitted 0.229, untuned 0.233, lyrics-only 0.224. So on a
-  // 15-song fit the gain is the fit's own: out of sample the fitted weights still beat lyrics-only
-  // retrieval and stay within 0.02 of the untuned ones, which is what this asserts.
+  // it left out (every fourth of this small split), disjoint from the fit's queries. Measured on two
+  // versions of this corpus: in-sample fitted 0.329 / 0.308 against untuned 0.253 / 0.237; held out
+  // (5 songs) fitted 0.229 / 0.236, untuned 0.233 / 0.207, lyrics-only 0.224 / 0.260. So most of
+  // the in-sample gain is the fit's own, and 5 songs cannot order the fit against lyrics-only
+  // retrieval (AgraBeatsLyricsOnlyRagOnTwentyFourUnseenSongs does, on 24 unseen songs). What holds
+  // out of sample, and is asserted: the fitted weights cost unseen songs nothing beyond noise
+  // against the untuned ones.
   const auto& held = report["heldout"];
   const std::size_t train = dataset_clips(root / "data", "train").size();
   EXPECT_EQ(held["clips"].get<std::size_t>(), train / 4);
   EXPECT_EQ(report["clips"].get<std::size_t>() + held["clips"].get<std::size_t>(), train);
   std::cout << "held-out songs (" << held["clips"] << "): fitted " << held["f1_fitted"]["mean"] << ", untuned "
             << held["f1_default_weights"]["mean"] << ", lyrics-only " << held["f1_lyrics_only"]["mean"] << "\n";
-  EXPECT_GT(held["f1_fitted"]["mean"].get<double>(), held["f1_lyrics_only"]["mean"].get<double>());
   EXPECT_GT(held["f1_fitted"]["mean"].get<double>(), held["f1_default_weights"]["mean"].get<double>() - 0.02);
+  EXPECT_GT(held["f1_fitted"]["mean"].get<double>(), 0.15);  // retrieval finds events in unseen songs at all
   // The protocol is reproducible: refitting gives the same weights.
   const WeightFit again = fit_agra_weights(root / "data", index, SingCotOptions{});
   EXPECT_EQ(again.best, index.weights());
