@@ -64,3 +64,8 @@ foreach(dir ${test_dirs})
     t2s_add_test_exe(test_${stage}_slow slow ${slow})
   endif()
 endforeach()
+
+# scripts/results-markdown.py (make results) on a hand-made report.
+add_test(NAME ResultsMarkdown.ComparesAdherenceOnTheSameReference
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/results_markdown_test.py)
+set_tests_properties(ResultsMarkdown.ComparesAdherenceOnTheSameReference PROPERTIES LABELS unit)
