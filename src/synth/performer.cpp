@@ -246,11 +246,6 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     } else if (e == Emotion::kTender) {
       hold("browInnerUp", ls, le, 0.25 * vary * ex, 0.4);
     }
-    // A closed-lips smile after joyful/tender lines that are followed by a long enough breath.
-    if ((e == Emotion::kJoyful || e == Emotion::kTender) && u(rng) < 0.5) {
-      hold_pair("mouthSmile", le, le + line.rest_after * beat + 0.2, 0.6 * ex, 0.25);
-    }
-
     const double emph = (e == Emotion::kJoyful || e == Emotion::kAngry || e == Emotion::kHopeful) ? 1.25 : 0.8;
     int prev_midi = -1;
     for (const auto& note : notes) {
@@ -264,15 +259,21 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       }
       prev_midi = note.midi;
       const bool climax = note.midi >= peak_midi - 1 && l > 0.75 && dur >= 0.45;
+      // Wide eyes also on some loud held notes of bright or angry lines, not only at the climax.
+      const bool bright = e == Emotion::kJoyful || e == Emotion::kHopeful || e == Emotion::kAngry;
+      if (!climax && bright && l > 0.7 && dur >= 0.5 && u(rng) < 0.35) {
+        hold_pair("eyeWide", note.start - 0.05, note.end, (0.5 + 0.3 * u(rng)) * ex, 0.12);
+      }
       if (climax) {
         hold_pair("eyeWide", note.start - 0.05, note.end, 0.75 * ex, 0.12);
         hold("browInnerUp", note.start - 0.05, note.end, 0.4 * emph * ex, 0.15);
         if ((e == Emotion::kJoyful || e == Emotion::kHopeful) && dur >= 0.6) hold_head(pitch, note.start, note.end, -12.0 * ex, 0.3);
       } else if (dur >= 0.8 && l < 0.6) {
-        // Soft sustained note: squint, or close the eyes on tender/sad lines.
-        bool close = (e == Emotion::kTender || e == Emotion::kSad) && dur >= 1.0 && u(rng) < 0.6;
+        // Soft sustained note: close the eyes on tender, sad or calm lines, else squint on some of
+        // them (squints were 85 % of the eye events when every soft note squinted).
+        const bool close = (e == Emotion::kTender || e == Emotion::kSad || e == Emotion::kNeutral) && dur >= 1.0 && u(rng) < 0.6;
         // Lid weights calibrated on this head to a 5 mm (squint) or 1.8 mm (closed) gap.
-        hold_pair("eyeBlink", note.start + 0.08, note.end, close ? eyes.close : eyes.squint, 0.1);
+        if (close || u(rng) < 0.45) hold_pair("eyeBlink", note.start + 0.08, note.end, close ? eyes.close : eyes.squint, 0.1);
       }
     }
     // Head: a turn held over the line, or a tilt at the phrase end; angry lines sometimes drop.
@@ -288,6 +289,32 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       hold_head(roll, std::max(ls, le - 1.3), le + 0.4, deg, 0.35);
     }
     if (e == Emotion::kAngry && u(rng) < 0.5) hold_head(pitch, ls + 0.3, le, 12.0 + 4.0 * u(rng), 0.35);
+  }
+
+  // A closed-lips smile while the voice rests for 2 s or more (intro, a long rest or bridge, outro)
+  // next to a joyful, hopeful or tender line: its own event, apart from the sung smiles. (Held from a
+  // line's end into the short breath after it, it merged with the line's smile, and the issue-19
+  // corpus had one closed-lips smile in 3,112 mouth events.)
+  {
+    std::vector<std::pair<double, double>> sung(score.lines.size(), {1e9, 0.0});  // per line: first start, last end
+    for (const auto& note : notes) {
+      auto& [a, b] = sung[static_cast<std::size_t>(note.line)];
+      a = std::min(a, note.start);
+      b = std::max(b, note.end);
+    }
+    auto warm = [&](std::size_t li) {
+      const Emotion e = score.lines[li].emotion;
+      return e == Emotion::kJoyful || e == Emotion::kHopeful || e == Emotion::kTender;
+    };
+    auto smile_between = [&](double a, double b, bool bright) {
+      if (b - a >= 2.0 && bright && u(rng) < 0.6) hold_pair("mouthSmile", a + 0.5, b - 0.3, (0.45 + 0.3 * u(rng)) * ex, 0.25);
+    };
+    if (!score.lines.empty() && sung.front().second > 0.0) {
+      smile_between(0.0, sung.front().first - 0.3, warm(0));
+      for (std::size_t li = 0; li + 1 < score.lines.size(); ++li)
+        smile_between(sung[li].second + 0.8, sung[li + 1].first - 0.3, warm(li) || warm(li + 1));
+      smile_between(sung.back().second + 0.8, timing.duration, warm(score.lines.size() - 1));
+    }
   }
 
   // Natural blinks (Poisson), skipped while the eyes are already narrowed.
