@@ -92,6 +92,7 @@ struct SongStore::Song {
   std::string name;
   std::string audio;   // file name in dir
   std::string lyrics;  // file name in dir, empty when none
+  std::string vocals;  // the vocal stem's file name in dir, empty when none
   std::string mime;    // of the audio, from its bytes
   std::shared_ptr<EventStream> events = std::make_shared<EventStream>();
   mutable std::mutex mutex;  // guards runs
@@ -133,12 +134,17 @@ bool SongStore::add_song(const std::string& id, const SongUpload& upload, bool v
   std::error_code ec;
   fs::rename(upload.audio, *dir / song->audio, ec);
   if (ec) throw UserError(fmt::format("cannot store the upload in '{}': {}", dir->string(), ec.message()));
+  if (upload.vocals) {
+    song->vocals = "vocals." + std::string(audio_extension(upload.vocals_container));
+    fs::rename(*upload.vocals, *dir / song->vocals, ec);
+    if (ec) throw UserError(fmt::format("cannot store the vocal stem in '{}': {}", dir->string(), ec.message()));
+  }
   if (upload.lyrics) {
     song->lyrics = "lyrics." + upload.lyrics_extension;
     write_file_atomic(*dir / song->lyrics, *upload.lyrics);
   }
   write_file_atomic(*dir / "song.json",
-                    json{{"name", song->name}, {"audio", song->audio}, {"lyrics", song->lyrics}}.dump(2) + "\n");
+                    json{{"name", song->name}, {"audio", song->audio}, {"lyrics", song->lyrics}, {"vocals", song->vocals}}.dump(2) + "\n");
   {
     std::lock_guard lock(mutex_);
     songs_[id] = song;
@@ -226,6 +232,7 @@ void SongStore::execute(const std::shared_ptr<Song>& song, int number) {
     AnimateRequest request;
     request.audio = song->dir / song->audio;
     if (!song->lyrics.empty()) request.lyrics = song->dir / song->lyrics;
+    if (!song->vocals.empty()) request.vocals = song->dir / song->vocals;
     if (fs::exists(dir / "edited.srt")) {
       request.subtitles = dir / "edited.srt";
       // the regions the user changed against the run they edited get more guidance
@@ -300,7 +307,7 @@ std::optional<json> SongStore::song_json(const std::string& id) const {
     std::lock_guard lock(song->mutex);
     for (const auto& r : song->runs) runs.push_back(r.to_json());
   }
-  return json{{"id", song->id}, {"name", song->name}, {"audio", song->audio}, {"lyrics", !song->lyrics.empty()}, {"runs", runs}};
+  return json{{"id", song->id}, {"name", song->name}, {"audio", song->audio}, {"lyrics", !song->lyrics.empty()}, {"vocals", !song->vocals.empty()}, {"runs", runs}};
 }
 
 json SongStore::songs_json() const {
@@ -364,7 +371,9 @@ void SongStore::load_existing() {
       song->name = meta.value("name", "song");
       song->audio = meta.at("audio").get<std::string>();
       song->lyrics = meta.value("lyrics", "");
-      if (!resolve_inside(song->dir, song->audio) || (!song->lyrics.empty() && !resolve_inside(song->dir, song->lyrics)))
+      song->vocals = meta.value("vocals", "");
+      if (!resolve_inside(song->dir, song->audio) || (!song->lyrics.empty() && !resolve_inside(song->dir, song->lyrics)) ||
+          (!song->vocals.empty() && !resolve_inside(song->dir, song->vocals)))
         continue;
       const auto container = sniff_audio(file_head(song->dir / song->audio));
       if (!container) continue;

@@ -70,7 +70,8 @@ double run_duration(const SongStore& store, const std::string& id, int run) {
 void receive_song(const RouteContext& ctx, const std::string& id, const httplib::Request& req, httplib::Response& res,
                   const httplib::ContentReader& reader);
 
-// POST /api/songs: multipart form with `audio` (required), `lyrics` and `video` ("0" = no
+// POST /api/songs: multipart form with `audio` (required), `vocals` (the song's isolated vocal stem:
+// the analysis listens to it, playback and video stay the mix), `lyrics` and `video` ("0" = no
 // preview.mp4), streamed to the song folder as it arrives.
 void upload_song(const RouteContext& ctx, const httplib::Request& req, httplib::Response& res,
                  const httplib::ContentReader& reader) {
@@ -92,22 +93,33 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
                   const httplib::ContentReader& reader) {
   SongStore& store = *ctx.store;
   const fs::path dir = *store.workspace().song_dir(id);
-  const fs::path part = dir / ".audio.upload";
-  std::ofstream audio;
-  std::string field, audio_name, lyrics_name, head, lyrics, video = "1";
-  std::size_t audio_bytes = 0;
-  bool has_audio = false, has_lyrics = false;
+  // The two audio fields stream to files: the song, and optionally its isolated vocal stem.
+  struct AudioField {
+    fs::path part;
+    std::ofstream out;
+    std::string name, head;
+    std::size_t bytes = 0;
+    bool present = false;
+  };
+  AudioField song_audio, vocals;
+  song_audio.part = dir / ".audio.upload";
+  vocals.part = dir / ".vocals.upload";
+  std::string field, lyrics_name, lyrics, video = "1";
+  bool has_lyrics = false;
   std::string too_large;
+  AudioField* streaming = nullptr;
   const bool read = reader(
       [&](const httplib::MultipartFormData& f) {
         field = f.name;
-        if (field == "audio" && has_audio) {
-          field.clear();  // a second audio file is ignored, never appended to the first
-        } else if (field == "audio") {
-          has_audio = true;
-          audio_name = f.filename;
-          audio.open(part, std::ios::binary);
-          if (!audio) throw UserError("cannot write to the workspace '" + dir.string() + "'");
+        streaming = field == "audio" ? &song_audio : field == "vocals" ? &vocals : nullptr;
+        if (streaming && streaming->present) {
+          streaming = nullptr;  // a second file of a field is ignored, never appended to the first
+          field.clear();
+        } else if (streaming) {
+          streaming->present = true;
+          streaming->name = f.filename;
+          streaming->out.open(streaming->part, std::ios::binary);
+          if (!streaming->out) throw UserError("cannot write to the workspace '" + dir.string() + "'");
         } else if (field == "lyrics") {
           has_lyrics = true;
           lyrics_name = f.filename;
@@ -117,15 +129,16 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
         return true;
       },
       [&](const char* data, std::size_t n) {
-        if (field == "audio") {
-          audio_bytes += n;
-          if (audio_bytes > ctx.max_upload_bytes) {
-            too_large = fmt::format("the audio is larger than the limit of {} MB (--max-upload-mb)", ctx.max_upload_bytes >> 20);
+        if (streaming) {
+          streaming->bytes += n;
+          if (streaming->bytes > ctx.max_upload_bytes) {
+            too_large = fmt::format("the {} is larger than the limit of {} MB (--max-upload-mb)", field == "audio" ? "audio" : "vocal stem",
+                                    ctx.max_upload_bytes >> 20);
             return false;
           }
-          if (head.size() < kSniffBytes) head.append(data, std::min(n, kSniffBytes - head.size()));
-          audio.write(data, static_cast<std::streamsize>(n));
-          return static_cast<bool>(audio);
+          if (streaming->head.size() < kSniffBytes) streaming->head.append(data, std::min(n, kSniffBytes - streaming->head.size()));
+          streaming->out.write(data, static_cast<std::streamsize>(n));
+          return static_cast<bool>(streaming->out);
         }
         std::string* target = field == "lyrics" ? &lyrics : field == "video" ? &video : nullptr;
         if (!target) return true;  // unknown fields are ignored
@@ -136,20 +149,30 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
         }
         return true;
       });
-  audio.close();
+  song_audio.out.close();
+  vocals.out.close();
   auto refuse = [&](int status, const std::string& message) {
     store.discard_song(id);
     send_error(res, status, message);
   };
   if (!read) return refuse(!too_large.empty() || res.status == 413 ? 413 : 400,
                            too_large.empty() ? "the upload is too large or malformed" : too_large);
-  if (!has_audio || audio_bytes == 0) return refuse(400, "the form has no file field 'audio'");
-  const auto container = sniff_audio(head);
-  if (!container) return refuse(415, "'" + audio_name + "' is not WAV, FLAC, Ogg or MP3 audio (judged by its content)");
+  if (!song_audio.present || song_audio.bytes == 0) return refuse(400, "the form has no file field 'audio'");
+  const auto container = sniff_audio(song_audio.head);
+  if (!container) return refuse(415, "'" + song_audio.name + "' is not WAV, FLAC, Ogg or MP3 audio (judged by its content)");
   SongUpload upload;
-  upload.name = audio_name;
-  upload.audio = part;
+  upload.name = song_audio.name;
+  upload.audio = song_audio.part;
   upload.container = *container;
+  if (vocals.present && vocals.bytes > 0) {
+    const auto stem = sniff_audio(vocals.head);
+    if (!stem) return refuse(415, "the vocal stem '" + vocals.name + "' is not WAV, FLAC, Ogg or MP3 audio (judged by its content)");
+    upload.vocals = vocals.part;
+    upload.vocals_container = *stem;
+  } else if (vocals.present) {
+    std::error_code ec;
+    fs::remove(vocals.part, ec);  // an empty file field: no stem
+  }
   if (has_lyrics && !trim(lyrics).empty()) {
     if (auto problem = lyrics_problem(lyrics)) return refuse(415, "the lyrics '" + lyrics_name + "' are " + *problem);
     upload.lyrics = lyrics;
@@ -157,7 +180,8 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
   }
   if (!store.add_song(id, upload, trim(video) != "0"))
     return send_error(res, 503, "the job queue is full; try again when a job has finished");
-  log_info("song {}: '{}' ({} bytes{})", id, audio_name, audio_bytes, upload.lyrics ? ", with lyrics" : "");
+  log_info("song {}: '{}' ({} bytes{}{})", id, song_audio.name, song_audio.bytes, upload.lyrics ? ", with lyrics" : "",
+           upload.vocals ? ", with a vocal stem" : "");
   send_json(res, 202, {{"id", id}, {"run", 1}});
 }
 

@@ -158,6 +158,36 @@ TEST(ServerApi, UploadTypeIsSniffedNotTakenFromTheName) {
   EXPECT_TRUE(fs::is_empty(s.workspace() / "songs"));
 }
 
+// Issue 19.1: the studio upload takes the song's vocal stem; the analysis listens to it, the song
+// stays what is played. A stem that is not audio is refused before anything is stored.
+TEST(ServerApi, AVocalStemIsWhatTheAnalysisHears) {
+  RunningServer s("server-api-vocals");
+  auto c = s.client();
+  auto form = song_form(test::read_file(kSong), "daisy.flac");
+  form.push_back({"vocals", "not audio at all", "vocals.wav", "audio/wav"});
+  auto r = c.Post("/api/songs", form);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 415) << r->body;
+  EXPECT_NE(r->body.find("vocal stem"), std::string::npos) << r->body;
+  EXPECT_TRUE(fs::is_empty(s.workspace() / "songs"));
+
+  form.back() = {"vocals", test::read_file(kSong), "daisy-vocals.flac", "audio/flac"};
+  r = c.Post("/api/songs", form);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const std::string id = body(r)["id"];
+  ASSERT_EQ(wait_for_run(c, id, 1)["state"], "done");
+  const fs::path song = s.workspace() / "songs" / id;
+  EXPECT_TRUE(fs::exists(song / "vocals.flac"));
+  EXPECT_FALSE(fs::exists(song / ".vocals.upload"));
+  const json analysis = json::parse(test::read_file(song / "runs" / "1" / "analysis.json"));
+  EXPECT_EQ(analysis["vocals"]["source"], "stem") << analysis["vocals"].dump();
+  EXPECT_EQ(fs::path(analysis["vocals"]["path"].get<std::string>()).filename(), "vocals.flac");
+  auto listed = c.Get(("/api/songs/" + id).c_str());
+  ASSERT_TRUE(listed);
+  EXPECT_EQ(body(listed)["vocals"], true);
+}
+
 TEST(ServerApi, TokenIsRequiredOnEveryRequestWhenSet) {
   ServerOptions o;
   o.token = "s3cret-token";

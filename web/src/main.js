@@ -63,6 +63,7 @@ async function upload(e) {
   const form = new FormData();
   form.append('audio', $('audio-file').files[0]);
   if ($('lyrics-file').files[0]) form.append('lyrics', $('lyrics-file').files[0]);
+  if ($('vocals-file').files[0]) form.append('vocals', $('vocals-file').files[0]);
   form.append('video', $('video').checked ? '1' : '0');
   $('animate').disabled = true;
   message('uploading…');

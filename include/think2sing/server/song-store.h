@@ -41,6 +41,8 @@ struct SongUpload {
   AudioContainer container = AudioContainer::kWav;
   std::optional<std::string> lyrics;     // UTF-8 text
   std::string lyrics_extension = "txt";  // lrc, srt, txt
+  std::optional<std::filesystem::path> vocals;  // the isolated vocal stem, a file in the song folder
+  AudioContainer vocals_container = AudioContainer::kWav;
 };
 
 class SongStore {
