@@ -27,9 +27,6 @@ enum class Script {
 
 Script script_of(char32_t c);
 
-// Decodes UTF-8; an invalid byte becomes U+FFFD (a separator).
-std::u32string decode_utf8(std::string_view text);
-
 // Units of a run of one non-Latin script (kKana, kHan, kHangul, kCyrillic, kGreek, kIndic,
 // kOther; marks may be mixed in). `japanese`: the line has kana (Han characters count 2).
 int count_script_units(std::u32string_view run, Script script, bool japanese);

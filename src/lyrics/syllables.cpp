@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "script-syllables.h"
+#include "think2sing/io/text-file.h"
 #include "think2sing/lyrics/pronouncing-dictionary.h"
 
 namespace t2s {
@@ -159,7 +160,7 @@ int count_word(std::u32string_view word, bool japanese) {
 }  // namespace
 
 int count_word_syllables(std::string_view raw) {
-  const std::u32string word = detail::decode_utf8(raw);
+  const std::u32string word = decode_utf8(raw);
   std::u32string letters;
   for (char32_t c : word) {
     if (detail::script_of(c) != detail::Script::kSeparator) letters += c;
@@ -170,7 +171,7 @@ int count_word_syllables(std::string_view raw) {
 int count_syllables(std::string_view raw) {
   using detail::Script;
   using detail::script_of;
-  const std::u32string text = detail::decode_utf8(raw);
+  const std::u32string text = decode_utf8(raw);
   const bool japanese = has_kana(text);
   int total = 0;
   int depth = 0;

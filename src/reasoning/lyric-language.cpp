@@ -3,21 +3,10 @@
 #include <array>
 #include <unordered_map>
 
+#include "think2sing/io/text-file.h"
+
 namespace t2s {
 namespace {
-
-// One UTF-8 code point from s[i...]; advances i. Malformed bytes come back as themselves.
-char32_t next_code_point(std::string_view s, std::size_t& i) {
-  const auto b = static_cast<unsigned char>(s[i++]);
-  if (b < 0x80) return b;
-  const int extra = b >= 0xF0 ? 3 : b >= 0xE0 ? 2 : b >= 0xC0 ? 1 : 0;
-  char32_t c = extra == 3 ? b & 0x07 : extra == 2 ? b & 0x0F : b & 0x1F;
-  for (int k = 0; k < extra; ++k) {
-    if (i >= s.size() || (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80) return 0xFFFD;
-    c = (c << 6) | (static_cast<unsigned char>(s[i++]) & 0x3F);
-  }
-  return extra == 0 ? 0xFFFD : c;
-}
 
 bool is_japanese(char32_t c) {
   return (c >= 0x3040 && c <= 0x30FF) || (c >= 0x3400 && c <= 0x4DBF) || (c >= 0x4E00 && c <= 0x9FFF) ||
@@ -112,8 +101,7 @@ std::vector<std::string> lyric_words(std::string_view text, LyricLanguage langua
   const bool inner_hyphen = language == LyricLanguage::kTagalog;
   std::vector<std::string> out;
   std::string w;
-  for (std::size_t i = 0; i < text.size();) {
-    const char32_t c = next_code_point(text, i);
+  for (const char32_t c : decode_utf8(text)) {
     const std::string_view folded = fold_letter(c);
     if (!folded.empty()) {
       w += folded;
@@ -132,8 +120,7 @@ std::vector<std::string> lyric_words(std::string_view text, LyricLanguage langua
 
 LyricLanguage detect_language(std::string_view text) {
   std::size_t japanese = 0, letters = 0;
-  for (std::size_t i = 0; i < text.size();) {
-    const char32_t c = next_code_point(text, i);
+  for (const char32_t c : decode_utf8(text)) {
     if (is_japanese(c)) ++japanese, ++letters;
     else if (!fold_letter(c).empty()) ++letters;
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "think2sing/io/text-file.h"
+
 namespace t2s {
 namespace {
 
@@ -196,37 +198,21 @@ int draw_caption_text(RgbImage& image, int x, int y, std::string_view text, int 
 CaptionFont CaptionFont::standard(int scale) { return CaptionFont(CaptionTypeface::standard(), scale); }
 CaptionFont CaptionFont::bitmap(int scale) { return CaptionFont(nullptr, scale); }
 
-std::string CaptionFont::printable(std::string_view utf8) const {
-  if (!face_) return caption_printable(utf8);
+std::u32string CaptionFont::shown(std::string_view utf8) const {
   std::u32string kept;
   for (char32_t c : decode_utf8(utf8)) {
     if (c == U'\t') kept.push_back(U' ');
     else if (c >= 0x20 && c != 0x7f && !(c >= 0x80 && c < 0xa0)) kept.push_back(face_->covers(c) ? c : U'?');
   }
-  std::string out;  // back to UTF-8
-  for (char32_t c : kept) {
-    if (c < 0x80) {
-      out.push_back(static_cast<char>(c));
-    } else if (c < 0x800) {
-      out.push_back(static_cast<char>(0xc0 | (c >> 6)));
-      out.push_back(static_cast<char>(0x80 | (c & 0x3f)));
-    } else if (c < 0x10000) {
-      out.push_back(static_cast<char>(0xe0 | (c >> 12)));
-      out.push_back(static_cast<char>(0x80 | ((c >> 6) & 0x3f)));
-      out.push_back(static_cast<char>(0x80 | (c & 0x3f)));
-    } else {
-      out.push_back(static_cast<char>(0xf0 | (c >> 18)));
-      out.push_back(static_cast<char>(0x80 | ((c >> 12) & 0x3f)));
-      out.push_back(static_cast<char>(0x80 | ((c >> 6) & 0x3f)));
-      out.push_back(static_cast<char>(0x80 | (c & 0x3f)));
-    }
-  }
-  return out;
+  return kept;
+}
+
+std::string CaptionFont::printable(std::string_view utf8) const {
+  return face_ ? encode_utf8(shown(utf8)) : caption_printable(utf8);
 }
 
 int CaptionFont::width(std::string_view utf8) const {
-  if (!face_) return caption_text_width(utf8, scale_);
-  return face_->width(decode_utf8(printable(utf8)), em());
+  return face_ ? face_->width(shown(utf8), em()) : caption_text_width(utf8, scale_);
 }
 
 std::string CaptionFont::fit(std::string_view utf8, int max_width) const {
@@ -245,7 +231,7 @@ std::string CaptionFont::fit(std::string_view utf8, int max_width) const {
 
 int CaptionFont::draw(RgbImage& image, int x, int y, std::string_view utf8, Rgb8 color) const {
   if (!face_) return draw_caption_text(image, x, y, utf8, scale_, color);
-  return face_->draw(image, x, y + 7 * scale_, decode_utf8(printable(utf8)), em(), color);
+  return face_->draw(image, x, y + 7 * scale_, shown(utf8), em(), color);
 }
 
 void darken_rect(RgbImage& image, int x0, int y0, int x1, int y1, float opacity) {

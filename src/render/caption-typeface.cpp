@@ -14,27 +14,6 @@
 namespace t2s {
 namespace fs = std::filesystem;
 
-std::u32string decode_utf8(std::string_view s) {
-  std::u32string out;
-  for (std::size_t i = 0; i < s.size();) {
-    const auto b = static_cast<unsigned char>(s[i]);
-    const int n = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xe ? 3 : (b >> 3) == 0x1e ? 4 : 0;
-    char32_t c = n == 1 ? b : n == 2 ? b & 0x1f : n == 3 ? b & 0x0f : b & 0x07;
-    bool ok = n > 0 && i + static_cast<std::size_t>(n) <= s.size();
-    for (int k = 1; ok && k < n; ++k) {
-      const auto cont = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
-      ok = (cont & 0xc0) == 0x80;
-      c = (c << 6) | (cont & 0x3f);
-    }
-    // Overlong forms, surrogates and values past U+10FFFF are invalid too.
-    ok = ok && !(n == 2 && c < 0x80) && !(n == 3 && c < 0x800) && !(n == 4 && (c < 0x10000 || c > 0x10ffff)) &&
-         !(c >= 0xd800 && c <= 0xdfff);
-    out.push_back(ok ? c : U'\ufffd');
-    i += ok ? static_cast<std::size_t>(n) : 1;
-  }
-  return out;
-}
-
 struct CaptionTypeface::Glyph {
   int width = 0, rows = 0, left = 0, top = 0, advance = 0;
   std::vector<std::uint8_t> coverage;  // rows x width

@@ -47,6 +47,16 @@ TEST(TextFile, Utf8ExcerptCutsAtCodePointsAndReplacesBadBytes) {
   EXPECT_FALSE(find_invalid_utf8(utf8_excerpt("\xf0\x9f\x98\x80\xf0\x9f", 7)).has_value());
 }
 
+TEST(TextFile, DecodesUtf8WithEachBadByteAReplacementAndEncodesItBack) {
+  EXPECT_EQ(decode_utf8("a\xc3\xaf\xe2\x86\x92\xf0\x9f\x8e\xb5"), (std::u32string{U'a', 0xef, 0x2192, 0x1f3b5}));
+  EXPECT_EQ(decode_utf8("\xff" "b"), (std::u32string{0xfffd, U'b'}));
+  EXPECT_EQ(decode_utf8("\xc3"), std::u32string{0xfffd});            // cut short
+  EXPECT_EQ(decode_utf8("\xc0\xaf"), (std::u32string{0xfffd, 0xfffd}));  // overlong '/'
+  EXPECT_EQ(decode_utf8("\xed\xa0\x80"), (std::u32string{0xfffd, 0xfffd, 0xfffd}));  // a surrogate
+  const std::string text = "na\xc3\xafve \xe2\x86\x92 \xf0\x9f\x8e\xb5";
+  EXPECT_EQ(encode_utf8(decode_utf8(text)), text);
+}
+
 TEST(TextFile, SplitLinesHandlesAllEndings) {
   auto lines = split_lines("a\r\nb\nc\rd");
   ASSERT_EQ(lines.size(), 4u);

@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 
+#include "think2sing/io/text-file.h"
 #include "think2sing/render/caption-font.h"
 
 namespace t2s {
@@ -82,14 +83,6 @@ TEST(CaptionFont, DarkenRectIsClippedAndProportional) {
   EXPECT_EQ(img.at(0, 0)[0], 200);
   EXPECT_EQ(img.at(1, 3)[1], 100);
   EXPECT_EQ(img.at(2, 2)[2], 200);
-}
-
-TEST(CaptionTypeface, DecodesUtf8WithEachBadByteAReplacement) {
-  EXPECT_EQ(decode_utf8("a\xc3\xaf\xe2\x86\x92\xf0\x9f\x8e\xb5"), (std::u32string{U'a', 0xef, 0x2192, 0x1f3b5}));
-  EXPECT_EQ(decode_utf8("\xff" "b"), (std::u32string{0xfffd, U'b'}));
-  EXPECT_EQ(decode_utf8("\xc3"), std::u32string{0xfffd});            // cut short
-  EXPECT_EQ(decode_utf8("\xc0\xaf"), (std::u32string{0xfffd, 0xfffd}));  // overlong '/'
-  EXPECT_EQ(decode_utf8("\xed\xa0\x80"), (std::u32string{0xfffd, 0xfffd, 0xfffd}));  // a surrogate
 }
 
 // Setup installs fonts-dejavu-core: the standard caption font is TrueType there.

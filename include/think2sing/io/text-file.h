@@ -15,6 +15,13 @@ inline constexpr std::size_t kMaxTextFileBytes = 64u << 20;  // 64 MiB
 // Byte offset of the first invalid UTF-8 sequence, or nullopt when `text` is valid UTF-8.
 std::optional<std::size_t> find_invalid_utf8(std::string_view text);
 
+// The code points of UTF-8 text; each byte that does not start a valid sequence (a bad lead, a
+// missing continuation, an overlong form, a surrogate, past U+10FFFF) is one U+FFFD.
+std::u32string decode_utf8(std::string_view utf8);
+
+// UTF-8 of code points (each below U+110000).
+std::string encode_utf8(std::u32string_view code_points);
+
 // At most `max_bytes` of `bytes` as valid UTF-8, for messages quoting foreign text (an HTTP body, a
 // model's answer): cut at a code point boundary, each invalid byte replaced by '?'.
 std::string utf8_excerpt(std::string_view bytes, std::size_t max_bytes);

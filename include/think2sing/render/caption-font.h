@@ -56,6 +56,7 @@ class CaptionFont {
 
  private:
   CaptionFont(const CaptionTypeface* face, int scale) : face_(face), scale_(scale < 1 ? 1 : scale) {}
+  std::u32string shown(std::string_view utf8) const;  // printable()'s code points (TrueType only)
   int em() const { return 9 * scale_; }  // DejaVu's cap height at 9 px is about the bitmap's 7 rows
   const CaptionTypeface* face_;
   int scale_;

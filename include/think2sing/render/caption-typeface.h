@@ -19,9 +19,6 @@ namespace t2s {
 
 using Rgb8 = std::array<std::uint8_t, 3>;
 
-// The code points of UTF-8 text; each invalid byte is U+FFFD.
-std::u32string decode_utf8(std::string_view utf8);
-
 class CaptionTypeface {
  public:
   // Throws InputError when `path` is not a font FreeType reads.
