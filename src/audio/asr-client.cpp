@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "think2sing/audio/audio-decoder.h"
@@ -89,25 +90,29 @@ TimedLyrics parse_transcription(const std::string& body, const std::string& sour
 }
 
 TimedLyrics transcribe_audio(const std::filesystem::path& audio, const AsrConfig& config) {
-  using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.timeout_s));
   const auto [base, prefix] = split_http_url(config.url, "--asr-url");
   if (!http_client_built()) throw NotImplementedError("--asr-url (this build is not linked with cpp-httplib)");
   HttpPost post;
   post.base = base;
   post.path = (prefix.size() >= 3 && prefix.compare(prefix.size() - 3, 3, "/v1") == 0 ? prefix : prefix + "/v1") +
               "/audio/transcriptions";
-  std::vector<FormField> fields = {
-      {"file", encode_wav16k(audio), audio.stem().string() + ".wav", "audio/wav"},
-      {"model", config.model, "", ""},
-      {"response_format", "verbose_json", "", ""},
-      {"temperature", "0", "", ""},
-  };
-  if (!config.language.empty()) fields.push_back({"language", config.language, "", ""});
-  post.body = multipart_form(fields, post.content_type);
+  {
+    std::vector<FormField> fields = {
+        {"file", encode_wav16k(audio), audio.stem().string() + ".wav", "audio/wav"},
+        {"model", config.model, "", ""},
+        {"response_format", "verbose_json", "", ""},
+        {"temperature", "0", "", ""},
+    };
+    if (!config.language.empty()) fields.push_back({"language", config.language, "", ""});
+    post.body = multipart_form(fields, post.content_type);
+  }  // the WAV lives on in the body only
   if (!config.api_key.empty()) post.headers.emplace_back("Authorization", "Bearer " + config.api_key);
-  log_info("transcribing '{}' with {}{}", audio.string(), base, post.path);
-  const HttpAnswer res = http_post(post, deadline, config.timeout_s, kMaxTranscriptionBytes);
+  const std::string path = post.path;
+  log_info("transcribing '{}' with {}{}", audio.string(), base, path);
+  // The deadline covers the exchange (connect, upload, answer), not the decoding before it.
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.timeout_s));
+  const HttpAnswer res = http_post(std::move(post), deadline, config.timeout_s, kMaxTranscriptionBytes);
   if (res.outcome == HttpAnswer::Outcome::kDeadline) {
     throw UserError(fmt::format("transcription server {}: no whole answer within --asr-timeout {:.0f} s", base, config.timeout_s));
   }
@@ -123,9 +128,9 @@ TimedLyrics transcribe_audio(const std::filesystem::path& audio, const AsrConfig
       }
     } catch (const std::exception&) {
     }
-    throw UserError(fmt::format("transcription server {}{} answered HTTP {}: {}", base, post.path, res.status, message));
+    throw UserError(fmt::format("transcription server {}{} answered HTTP {}: {}", base, path, res.status, message));
   }
-  return parse_transcription(res.body, base + post.path);
+  return parse_transcription(res.body, base + path);
 }
 
 }  // namespace t2s

@@ -97,7 +97,7 @@ std::string multipart_form(const std::vector<FormField>& fields, std::string& co
   return body;
 }
 
-HttpAnswer http_post(const HttpPost& post, Clock::time_point deadline, double io_timeout_s, std::size_t max_answer_bytes) {
+HttpAnswer http_post(HttpPost post, Clock::time_point deadline, double io_timeout_s, std::size_t max_answer_bytes) {
 #if defined(T2S_HAVE_HTTP_CLIENT)
   HttpAnswer out;
   const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
@@ -118,7 +118,7 @@ HttpAnswer http_post(const HttpPost& post, Clock::time_point deadline, double io
   req.path = post.path;
   for (const auto& [k, v] : post.headers) req.headers.emplace(k, v);
   req.headers.emplace("Content-Type", post.content_type);
-  req.body = post.body;
+  req.body = std::move(post.body);
   std::string answer;
   bool too_large = false;
   req.content_receiver = [&](const char* data, std::size_t n, std::uint64_t, std::uint64_t) {

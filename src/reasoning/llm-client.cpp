@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <thread>
+#include <utility>
 
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
@@ -169,7 +170,7 @@ std::string LlmClient::chat(const std::vector<ChatMessage>& messages) {
     if (!config_.api_key.empty()) post.headers.emplace_back("Authorization", "Bearer " + config_.api_key);
     ++requests_;
     ++tries;
-    const HttpAnswer res = http_post(post, deadline, config_.request_timeout_s, kMaxAnswerBytes);
+    const HttpAnswer res = http_post(std::move(post), deadline, config_.request_timeout_s, kMaxAnswerBytes);
     bool retry = false;
     if (res.outcome == HttpAnswer::Outcome::kTooLarge) {
       throw BackendUnavailable(fmt::format("{}{}: {}", base_, path_, res.problem));

@@ -38,10 +38,11 @@ bool http_client_built();
 // Throws UserError naming `option` (e.g. "--llm-url") when `url` is not http:// or https://.
 std::pair<std::string, std::string> split_http_url(const std::string& url, const std::string& option);
 
-// POSTs `post`. Gives up when `deadline` passes (kDeadline), when the answer grows past
+// POSTs `post` (taken by value: its body, which may be a whole song's WAV, moves into the request).
+// Gives up when `deadline` passes (kDeadline), when the answer grows past
 // `max_answer_bytes` (kTooLarge) or when one connect/read/write waits longer than `io_timeout_s`
 // (kUnreachable); never throws for what the server does.
-HttpAnswer http_post(const HttpPost& post, std::chrono::steady_clock::time_point deadline, double io_timeout_s,
+HttpAnswer http_post(HttpPost post, std::chrono::steady_clock::time_point deadline, double io_timeout_s,
                      std::size_t max_answer_bytes);
 
 // A multipart/form-data body of `fields`; sets `content_type` (with the boundary) for it.
