@@ -213,16 +213,21 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
   // --- Lines: emotion-driven smiles, frowns and brows; pitch leaps and climaxes; eyes; head.
   const EyeWeights eyes = calibrate_eyes(head);
   const double beat = score.beat_seconds();
+  struct LineSpan {
+    double start = 1e9, end = 0.0;  // first note's start, last note's end
+    int peak_midi = -1;             // -1: the line has no notes
+  };
+  std::vector<LineSpan> spans(score.lines.size());
+  for (const auto& note : notes) {
+    auto& span = spans[static_cast<std::size_t>(note.line)];
+    span.start = std::min(span.start, note.start);
+    span.end = std::max(span.end, note.end);
+    span.peak_midi = std::max(span.peak_midi, note.midi);
+  }
   for (std::size_t li = 0; li < score.lines.size(); ++li) {
     const auto& line = score.lines[li];
-    double ls = 1e9, le = 0.0;
-    int peak_midi = -1;
-    for (const auto& note : notes) {
-      if (note.line != static_cast<int>(li)) continue;
-      ls = std::min(ls, note.start);
-      le = std::max(le, note.end);
-      peak_midi = std::max(peak_midi, note.midi);
-    }
+    const double ls = spans[li].start, le = spans[li].end;
+    const int peak_midi = spans[li].peak_midi;
     if (peak_midi < 0) continue;
     const Emotion e = line.emotion;
     const double vary = 0.8 + 0.4 * u(rng);
@@ -296,12 +301,6 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
   // line's end into the short breath after it, it merged with the line's smile, and the issue-19
   // corpus had one closed-lips smile in 3,112 mouth events.)
   {
-    std::vector<std::pair<double, double>> sung(score.lines.size(), {1e9, 0.0});  // per line: first start, last end
-    for (const auto& note : notes) {
-      auto& [a, b] = sung[static_cast<std::size_t>(note.line)];
-      a = std::min(a, note.start);
-      b = std::max(b, note.end);
-    }
     auto warm = [&](std::size_t li) {
       const Emotion e = score.lines[li].emotion;
       return e == Emotion::kJoyful || e == Emotion::kHopeful || e == Emotion::kTender;
@@ -309,11 +308,11 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     auto smile_between = [&](double a, double b, bool bright) {
       if (b - a >= 2.0 && bright && u(rng) < 0.6) hold_pair("mouthSmile", a + 0.5, b - 0.3, (0.45 + 0.3 * u(rng)) * ex, 0.25);
     };
-    if (!score.lines.empty() && sung.front().second > 0.0) {
-      smile_between(0.0, sung.front().first - 0.3, warm(0));
+    if (!score.lines.empty() && spans.front().end > 0.0) {
+      smile_between(0.0, spans.front().start - 0.3, warm(0));
       for (std::size_t li = 0; li + 1 < score.lines.size(); ++li)
-        smile_between(sung[li].second + 0.8, sung[li + 1].first - 0.3, warm(li) || warm(li + 1));
-      smile_between(sung.back().second + 0.8, timing.duration, warm(score.lines.size() - 1));
+        smile_between(spans[li].end + 0.8, spans[li + 1].start - 0.3, warm(li) || warm(li + 1));
+      smile_between(spans.back().end + 0.8, timing.duration, warm(score.lines.size() - 1));
     }
   }
 
