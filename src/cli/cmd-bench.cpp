@@ -29,6 +29,7 @@
 #include "think2sing/render/preview-video.h"
 #include "think2sing/runtime/build-info.h"
 #include "think2sing/runtime/machine-info.h"
+#include "think2sing/runtime/op-profile.h"
 
 namespace t2s::cli {
 namespace {
@@ -40,6 +41,7 @@ struct BenchOptions {
   std::string song;
   std::string model;
   std::string output;
+  bool profile = false;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -78,6 +80,39 @@ double animate_peak_rss_mib(const fs::path& song, const fs::path& out, const std
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // kilobytes on Linux
 }
 
+// The generator once more under libtorch's profiler, on one thread (the profiler records the
+// calling thread only): each op's self time, and the matrix products' work set against the timed run
+// (`seconds`, at the bench's threads) and the machine's sgemm rate at those threads. The profiler
+// slows every op several-fold, so its times give shares, not speed.
+nlohmann::json profile_generator(const Generator& generator, const Analysis& analysis, const GenerateOptions& g,
+                                 const MachineInfo& machine, double seconds) {
+  const int threads = compute_threads();
+  set_compute_threads(1);
+  OpProfile p;
+  try {
+    p = profile_ops([&] { generator.generate(analysis.frames, {}, g); });
+  } catch (...) {
+    set_compute_threads(threads);
+    throw;
+  }
+  set_compute_threads(threads);
+  const double achieved = p.gemm_gflop / seconds;  // GFLOP/s of matrix-product work over the timed run
+  log_info("profile (one thread, under the profiler: {:.0f} ms): matrix products {:.1f} GFLOP, {:.0f} % of the ops' time; "
+           "over the timed run {:.1f} GFLOP/s = {:.0f} % of sgemm {:.0f} GFLOP/s at {} threads",
+           p.wall_ms, p.gemm_gflop, 100.0 * p.gemm_ms / p.self_ms, achieved, 100.0 * achieved / machine.sgemm_gflops,
+           machine.sgemm_gflops, threads);
+  nlohmann::json ops = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.ops.size() && i < 20; ++i) {
+    const OpTime& op = p.ops[i];
+    ops.push_back({{"op", op.name}, {"self_ms", op.self_ms}, {"share", op.self_ms / p.self_ms}, {"calls", op.calls},
+                   {"gflop", op.gflop}});
+    log_info("  {:<28} {:>5.1f} % {:>8} calls", op.name, 100.0 * op.self_ms / p.self_ms, op.calls);
+  }
+  return {{"profiled_wall_ms", p.wall_ms}, {"ops_self_ms", p.self_ms}, {"gemm_share", p.gemm_ms / p.self_ms},
+          {"gemm_gflop", p.gemm_gflop}, {"gemm_gflops_over_timed_run", achieved},
+          {"share_of_sgemm_peak", achieved / machine.sgemm_gflops}, {"top_ops", ops}};
+}
+
 void run_bench(const BenchOptions& o) {
   const bool all = o.what == "all";
   const fs::path dir = fs::temp_directory_path() / fmt::format("think2sing-bench-{}", ::getpid());
@@ -114,6 +149,7 @@ void run_bench(const BenchOptions& o) {
                             {"ddim_steps", g.steps}, {"guidance", g.guidance}, {"parameters", generator.parameters()}};
     log_info("generator: {} frames in {:.2f} s = {:.0f} frames/s ({} DDIM steps)", motion.frames(), gen_s,
              motion.frames() / gen_s, g.steps);
+    if (o.profile) figures["generator_profile"] = profile_generator(generator, analysis, g, machine, gen_s);
     if (all || o.what == "render") {
       const auto head = load_head_model(generator.head_model());
       PreviewVideoOptions v;
@@ -164,6 +200,8 @@ void add_bench_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--duration", o->seconds, "Length of the test song (the bundled song repeated), seconds")
       ->check(CLI::Range(1.0, 7200.0));
   cmd->add_option("--song", o->song, "Use this song instead of the repeated bundled one")->check(CLI::ExistingFile);
+  cmd->add_flag("--profile", o->profile,
+                 "Also profile the generator op by op (libtorch's profiler): self times and the share of the sgemm peak");
   add_model_option(cmd, &o->model);
   add_output_option(cmd, &o->output, "JSON file with the figures (default: stdout)", false);
   registry.add(cmd, [o] { run_bench(*o); });
