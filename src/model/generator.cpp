@@ -6,10 +6,12 @@
 
 #include "compute-device.h"
 #include "think2sing-net.h"
+#include "window-sampler.h"
 #include "think2sing/core/error.h"
 #include "think2sing/intensity/motion-intensity.h"
 #include "think2sing/model/checkpoint-file.h"
 #include "think2sing/model/model-inputs.h"
+#include "think2sing/runtime/build-info.h"
 
 namespace t2s {
 
@@ -113,23 +115,6 @@ void Generator::save_release(const std::filesystem::path& path) const {
 
 namespace {
 
-// Weights [L, 1] of a window over the `ov` frames it shares with the one before: the raised cosine
-// (1 - cos(pi (i + 1) / (ov + 1))) / 2, flat at both ends so the joins add no velocity step; 1 after.
-torch::Tensor cross_fade_ramp(int L, int ov) {
-  auto ramp = torch::ones({L, 1});
-  if (ov > 0) {
-    auto u = torch::arange(1, ov + 1, torch::kFloat32).div(ov + 1).mul(M_PI);
-    ramp.narrow(0, 0, ov).copy_((1 - u.cos()).mul(0.5).unsqueeze(1));
-  }
-  return ramp;
-}
-
-// all [T, C] rows [s, s + L) <- cross-fade of themselves and `window` [L, C] by `ramp` [L, 1].
-void blend_window(torch::Tensor& all, int s, const torch::Tensor& ramp, const torch::Tensor& window) {
-  auto rows = all.narrow(0, s, window.size(0));
-  rows.copy_(rows * (1 - ramp) + window * ramp);
-}
-
 // Normalised motion [T, E + 3] (expression then jaw) -> out's expression and jaw pose.
 void denormalise_motion(const torch::Tensor& motion, const NormStats& stats, int E, MotionSequence& out) {
   auto ma = motion.accessor<float, 2>();
@@ -145,13 +130,13 @@ void denormalise_motion(const torch::Tensor& motion, const NormStats& stats, int
 // split's 99th percentile, so 2 is twice a strong motion of the corpus; beyond it is extrapolation.
 constexpr double kMaxSignedIntensity = 2.0;
 
-// The intensity part of x0 [1, L, X] -> motion [1, L, M] (normalised) through Intensity2Motion.
+// The intensity part of x0 [B, L, X] -> motion [B, L, M] (normalised) through Intensity2Motion.
 torch::Tensor intensities_to_motion(model::GeneratorNet& net, const ModelConfig& c, const NormStats& stats,
                                     const torch::Tensor& x0, const torch::Device& device) {
   const auto intensity = x0.narrow(2, kNeckDims, c.intensity_dims());
   if (c.arch >= 2) return net->i2m->forward(intensity.clamp(-kMaxSignedIntensity, kMaxSignedIntensity));
   auto range = torch::tensor(stats.range_mean).view({1, 84}).to(device) * 100.0;  // centimetres
-  return net->i2m->forward(intensity.clamp(-1.0, 1.0), range);
+  return net->i2m->forward(intensity.clamp(-1.0, 1.0), range.expand({x0.size(0), 84}));
 }
 
 }  // namespace
@@ -168,6 +153,42 @@ std::vector<int> window_starts(int frames, int window, int overlap) {
   return starts;
 }
 
+namespace {
+
+// The noise x_T of the whole song [T, X]: window w's frames that no earlier window covers take
+// rows of randn({L, X}) seeded from (seed, w), drawn on the CPU (the same on every device), so a
+// frame's noise does not depend on the song's length.
+torch::Tensor song_noise(std::uint64_t seed, const model::WindowLayout& layout, int64_t X) {
+  auto noise = torch::empty({layout.frames(), X});
+  int covered = 0;
+  for (int w = 0; w < layout.windows(); ++w) {
+    const int s = layout.starts()[static_cast<std::size_t>(w)], L = layout.length();
+    auto gen = torch::make_generator<at::CPUGeneratorImpl>(seed * 1000003ull + static_cast<std::uint64_t>(w));
+    auto rows = torch::randn({L, X}, gen);
+    if (s + L > covered) noise.narrow(0, covered, s + L - covered).copy_(rows.narrow(0, covered - s, s + L - covered));
+    covered = std::max(covered, s + L);
+  }
+  return noise;
+}
+
+// fn(windows) -> [count, L, C] over every window of the layout, in batches of at most `max_batch` on
+// `workers` threads, cross-faded -> [T, C] (on fn's device).
+torch::Tensor fuse_windows(const model::WindowLayout& layout, int max_batch, int workers,
+                           const std::function<torch::Tensor(const std::vector<int>&)>& fn) {
+  const int W = layout.windows(), batch = model::batch_size(W, max_batch);
+  std::vector<std::vector<int>> batches;
+  for (int first = 0; first < W; first += batch) {
+    batches.emplace_back();
+    for (int w = first; w < std::min(W, first + batch); ++w) batches.back().push_back(w);
+  }
+  std::vector<torch::Tensor> parts(batches.size());
+  model::parallel_batches(static_cast<int>(batches.size()), workers,
+                          [&](int k) { parts[static_cast<std::size_t>(k)] = fn(batches[static_cast<std::size_t>(k)]); });
+  return layout.cross_fade(torch::cat(parts, 0));
+}
+
+}  // namespace
+
 MotionSequence Generator::generate(const FrameFeatures& features, const std::vector<MotionSubtitle>& subtitles,
                                    const GenerateOptions& options, const Progress& progress) const {
   torch::NoGradGuard no_grad;
@@ -179,44 +200,49 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
                                              static_cast<float>(features.fps), c.head_model);
   out.expression_names = g.expression_names;
   if (T == 0) return out;
+  if (options.window_batch < 1) throw UserError("generate: window_batch must be >= 1");
   const std::vector<float> audio = audio_channels(features);
   const int L = std::min(g.window, T);
-  const std::vector<int> starts = window_starts(T, g.window, overlap(options));
+  const model::WindowLayout layout(T, L, window_starts(T, g.window, overlap(options)));
+  const int workers = compute_threads();
   auto& net = const_cast<model::GeneratorNet&>(g.net);
   std::array<double, 4> guidance;
   for (std::size_t r = 0; r < 4; ++r) guidance[r] = options.region_weight(r);
-  // Final (blended) x0 and motion of every frame, normalised: [T, X] and [T, M].
-  auto x_all = torch::zeros({T, X});
-  auto m_all = torch::zeros({T, M});
-  for (std::size_t w = 0; w < starts.size(); ++w) {
-    const int s = starts[w];
-    // frames shared with the previous window: inpainted from it here, cross-faded below
-    const int ov = w == 0 ? 0 : starts[w - 1] + L - s;
-    auto a = torch::empty({1, L, kAudioChannels});
+  // the conditions of a batch of windows: normalised audio [B, L, 84] and their subtitles
+  auto prepare = [&](const std::vector<int>& windows) {
+    const int count = static_cast<int>(windows.size());
+    auto a = torch::empty({count, L, kAudioChannels});
     float* ap = a.data_ptr<float>();
-    for (int i = 0; i < L; ++i)
-      for (int j = 0; j < kAudioChannels; ++j)
-        ap[i * kAudioChannels + j] = (audio[(s + i) * kAudioChannels + j] - g.stats.audio_mean[j]) / g.stats.audio_std[j];
-    std::vector<std::vector<WindowSubtitle>> subs(1);
-    if (c.uses_subtitles()) subs[0] = window_subtitles(subtitles, features.fps, s, L);
-    auto cond = model::to_device(model::make_conditions(a, subs, g.tokenizer, c), g.device);
-    auto gen = torch::make_generator<at::CPUGeneratorImpl>(options.seed * 1000003ull + w);
-    auto noise = torch::randn({1, L, X}, gen).to(g.device);  // drawn on the CPU: the same on every device
-    auto known = ov > 0 ? x_all.narrow(0, s, ov).unsqueeze(0).to(g.device) : torch::Tensor();
-    auto x0 = model::ddim_sample(net->denoiser, *g.schedule, cond, noise, options.steps, guidance, known);
-    // [1, L, M] normalised
-    torch::Tensor motion = c.uses_intensity() ? intensities_to_motion(net, c, g.stats, x0, g.device) : x0.narrow(2, 3, M);
-    const torch::Tensor ramp = cross_fade_ramp(L, ov);
-    blend_window(x_all, s, ramp, x0.cpu()[0]);
-    blend_window(m_all, s, ramp, motion.cpu()[0]);
-    progress(static_cast<std::size_t>(w + 1), starts.size(), "windows");
-  }
-  auto xa = x_all.accessor<float, 2>();
+    std::vector<std::vector<WindowSubtitle>> subs(windows.size());
+    for (int w = 0; w < count; ++w) {
+      const int s = layout.starts()[static_cast<std::size_t>(windows[static_cast<std::size_t>(w)])];
+      for (int i = 0; i < L; ++i)
+        for (int j = 0; j < kAudioChannels; ++j)
+          ap[(w * L + i) * kAudioChannels + j] =
+              (audio[(s + i) * kAudioChannels + j] - g.stats.audio_mean[j]) / g.stats.audio_std[j];
+      if (c.uses_subtitles()) subs[static_cast<std::size_t>(w)] = window_subtitles(subtitles, features.fps, s, L);
+    }
+    return model::prepare_guided(net->denoiser, model::to_device(model::make_conditions(a, subs, g.tokenizer, c), g.device),
+                                 guidance);
+  };
+  const auto noise = song_noise(options.seed, layout, X).to(g.device);
+  // x0 and motion of every frame, normalised: [T, X] and [T, M]
+  const auto x_windows = model::sample_windows(net->denoiser, *g.schedule, layout, prepare, noise, options.steps,
+                                               options.window_batch, workers, progress);  // [W, L, X]
+  const auto x_all = layout.cross_fade(x_windows);
+  // each window's motion from its own intensities (not the cross-faded ones: a window's motion then
+  // does not depend on its neighbours'), cross-faded like them
+  const auto m_all = c.uses_intensity() ? fuse_windows(layout, options.window_batch, workers, [&](const std::vector<int>& ws) {
+    auto index = torch::tensor(std::vector<int64_t>(ws.begin(), ws.end()), torch::kLong).to(x_windows.device());
+    return intensities_to_motion(net, c, g.stats, x_windows.index_select(0, index), g.device);
+  }) : x_all.narrow(1, kNeckDims, M);
+  const auto x_cpu = x_all.cpu().contiguous();
+  auto xa = x_cpu.accessor<float, 2>();
   for (int f = 0; f < T; ++f)
     for (int j = 0; j < 3; ++j)
       out.neck_pose[static_cast<std::size_t>(f) * 3 + j] =
           static_cast<float>(limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j]));
-  denormalise_motion(m_all, g.stats, E, out);
+  denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
   return out;
 }
 
@@ -230,26 +256,22 @@ MotionSequence Generator::map_intensities(const std::vector<float>& proxy, doubl
   if (proxy.size() % static_cast<std::size_t>(P))
     throw InternalError("map_intensities: the proxy is not [T, " + std::to_string(P) + "]");
   const int T = static_cast<int>(proxy.size() / static_cast<std::size_t>(P));
-  const int E = c.num_expressions, M = E + 3;
+  const int E = c.num_expressions;
   MotionSequence out = MotionSequence::zeros(static_cast<std::size_t>(T), static_cast<std::size_t>(E),
                                              static_cast<float>(fps), c.head_model);
   out.expression_names = g.expression_names;
   if (T == 0) return out;
   const int L = std::min(g.window, T);
-  const std::vector<int> starts = window_starts(T, g.window, g.window / 4);
+  const model::WindowLayout layout(T, L, window_starts(T, g.window, g.window / 4));
   auto& net = const_cast<model::GeneratorNet&>(g.net);
-  auto m_all = torch::zeros({T, M});
-  for (std::size_t w = 0; w < starts.size(); ++w) {
-    const int s = starts[w];
-    const int ov = w == 0 ? 0 : starts[w - 1] + L - s;
+  const auto m_all = fuse_windows(layout, 1, 1, [&](const std::vector<int>& ws) {
+    const int s = layout.starts()[static_cast<std::size_t>(ws.front())];
     if (c.arch >= 2) {  // fixed scale: no window range
       std::vector<float> v(proxy.begin() + static_cast<std::ptrdiff_t>(s) * P, proxy.begin() + static_cast<std::ptrdiff_t>(s + L) * P);
       normalise_signed(v, g.stats.intensity_scale);
       auto x = torch::zeros({1, L, c.x_dim()});
       x.narrow(2, kNeckDims, P).copy_(torch::from_blob(v.data(), {1, L, P}));
-      auto motion = intensities_to_motion(net, c, g.stats, x.to(g.device), g.device);
-      blend_window(m_all, s, cross_fade_ramp(L, ov), motion.cpu()[0]);
-      continue;
+      return intensities_to_motion(net, c, g.stats, x.to(g.device), g.device);
     }
     MotionIntensitySequence win =
         normalise_intensity(proxy.data() + static_cast<std::size_t>(s) * kIntensityDims, static_cast<std::size_t>(L));
@@ -260,9 +282,8 @@ MotionSequence Generator::map_intensities(const std::vector<float>& proxy, doubl
       std::copy(win.max.begin(), win.max.end(), r.begin() + kIntensityDims);
     }
     auto range_cm = torch::tensor(r).view({1, 2 * kIntensityDims}).to(g.device) * 100.0;
-    auto motion = net->i2m->forward(intensity, range_cm);  // [1, L, M] normalised
-    blend_window(m_all, s, cross_fade_ramp(L, ov), motion.cpu()[0]);
-  }
+    return net->i2m->forward(intensity, range_cm);  // [1, L, M] normalised
+  }).cpu().contiguous();
   denormalise_motion(m_all, g.stats, E, out);
   return out;
 }

@@ -240,12 +240,20 @@ torch::Tensor Think2SingNetImpl::forward(const torch::Tensor& x_t, const torch::
   return denoise(audio_encoder->forward(cond.audio), x_t, t, subtitle_context(cond));
 }
 
-Think2SingNetImpl::SubtitleContext Think2SingNetImpl::subtitle_context(const Conditions& cond) {
+Think2SingNetImpl::SubtitleContext Think2SingNetImpl::subtitle_context(const Conditions& cond, bool one_by_one) {
   // cond.audio: [B, L, 84] -> features [B, L, D], masks [B, L] per region
   const int64_t B = cond.audio.size(0), L = cond.audio.size(1), D = config_.d_model;
   const auto options = cond.audio.options();
-  torch::Tensor emb = (cond.tokens.defined() && cond.tokens.size(0) > 0) ? text_encoder->forward(cond.tokens)
-                                                                         : torch::zeros({0, D}, options);
+  torch::Tensor emb = torch::zeros({0, D}, options);  // [N, D]
+  if (cond.tokens.defined() && cond.tokens.size(0) > 0) {
+    if (!one_by_one) {
+      emb = text_encoder->forward(cond.tokens);
+    } else {
+      std::vector<torch::Tensor> rows;
+      for (int64_t n = 0; n < cond.tokens.size(0); ++n) rows.push_back(text_encoder->forward(cond.tokens.narrow(0, n, 1)));
+      emb = torch::cat(rows, 0);
+    }
+  }
   SubtitleContext ctx;
   for (int r = 0; r < 4; ++r) {
     if (config_.uses_subtitles() && cond.layout[r].index.defined()) {
@@ -329,62 +337,76 @@ std::vector<int64_t> ddim_timesteps(int diffusion_steps, int steps) {
   return ts;
 }
 
-torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
-                          const torch::Tensor& noise, int steps, const std::array<double, 4>& region_guidance,
-                          const torch::Tensor& known) {
-  // noise: [B, L, X], known: [B, K, X] or undefined -> x0: [B, L, X]
+GuidedConditions prepare_guided(Think2SingNet& net, const Conditions& cond, const std::array<double, 4>& region_guidance) {
+  // cond.audio: [B, L, 84] -> audio_feat [B or 2B, L, D] + subtitle context
   torch::NoGradGuard no_grad;
-  const int64_t B = noise.size(0);
+  GuidedConditions g;
+  g.batch = cond.audio.size(0);
   const bool cfg = net->config().uses_subtitles() &&
                    std::any_of(region_guidance.begin(), region_guidance.end(), [](double w) { return w != 1.0; });
-  const torch::Tensor guidance = cfg ? guidance_weights(net->config(), region_guidance).to(noise.device()) : torch::Tensor();
-  auto audio_feat = net->audio_encoder->forward(cond.audio);  // [B, L, D]
-  Conditions both = cond;
-  if (cfg) {  // rows 0..B-1 conditional, B..2B-1 with the subtitles dropped
-    audio_feat = torch::cat({audio_feat, audio_feat}, 0);
-    both.audio = torch::cat({cond.audio, cond.audio}, 0);
-    for (auto& l : both.layout)
-      l = {torch::cat({l.index, l.index}, 0), torch::cat({l.offset, l.offset}, 0), torch::cat({l.remaining, l.remaining}, 0)};
-    auto keep = cond.keep.defined() ? cond.keep : torch::ones({B, 4}, noise.options().dtype(torch::kBool));
-    both.keep = torch::cat({keep, torch::zeros_like(keep)}, 0);
+  g.audio_feat = net->audio_encoder->forward(cond.audio);
+  if (!cfg) {
+    g.subtitles = net->subtitle_context(cond, /*one_by_one=*/true);
+    return g;
   }
-  const auto subtitles = net->subtitle_context(cfg ? both : cond);  // once for all steps
-  if (!net->config().uses_diffusion())  // the regression baseline: one pass from a zero input at t = 0
-    return net->denoise(audio_feat, torch::zeros_like(noise), torch::zeros({B}, noise.options().dtype(torch::kLong)), subtitles);
-  const int64_t K = known.defined() ? known.size(1) : 0;
-  auto noise_k = K > 0 ? noise.narrow(1, 0, K) : torch::Tensor();
-  // Soft replacement: frame i of the known span is held with weight m_i = (1 + cos(pi (i + 1) / (K + 1))) / 2,
-  // from ~1 at the start to ~0 at its end, so the constraint fades out instead of ending in a step.
-  torch::Tensor hold;  // [1, K, 1]
-  if (K > 0)
-    hold = torch::arange(1, K + 1, noise.options()).div(K + 1).mul(M_PI).cos().add(1).mul(0.5).view({1, K, 1});
-  auto inpaint = [&](torch::Tensor x, int64_t t) {
-    if (K == 0) return x;
+  g.guidance = guidance_weights(net->config(), region_guidance).to(cond.audio.device());
+  Conditions both = cond;
+  g.audio_feat = torch::cat({g.audio_feat, g.audio_feat}, 0);
+  both.audio = torch::cat({cond.audio, cond.audio}, 0);
+  for (auto& l : both.layout)
+    l = {torch::cat({l.index, l.index}, 0), torch::cat({l.offset, l.offset}, 0), torch::cat({l.remaining, l.remaining}, 0)};
+  auto keep = cond.keep.defined() ? cond.keep : torch::ones({g.batch, 4}, cond.audio.options().dtype(torch::kBool));
+  both.keep = torch::cat({keep, torch::zeros_like(keep)}, 0);
+  g.subtitles = net->subtitle_context(both, /*one_by_one=*/true);
+  return g;
+}
+
+torch::Tensor guided_x0(Think2SingNet& net, const GuidedConditions& cond, const torch::Tensor& x_t, int64_t t) {
+  // x_t: [B, L, X] -> x0: [B, L, X]
+  const auto long_options = x_t.options().dtype(torch::kLong);
+  if (!cond.guidance.defined()) return net->denoise(cond.audio_feat, x_t, torch::full({cond.batch}, t, long_options), cond.subtitles);
+  auto out = net->denoise(cond.audio_feat, torch::cat({x_t, x_t}, 0), torch::full({2 * cond.batch}, t, long_options),
+                          cond.subtitles);  // [2B, L, X]
+  auto x0_c = out.narrow(0, 0, cond.batch), x0_u = out.narrow(0, cond.batch, cond.batch);
+  return x0_u + cond.guidance * (x0_c - x0_u);
+}
+
+torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
+                          const torch::Tensor& noise, int steps, const std::array<double, 4>& region_guidance,
+                          const torch::Tensor& known, const torch::Tensor& hold) {
+  // noise: [B, L, X] -> x0: [B, L, X]
+  torch::NoGradGuard no_grad;
+  return ddim_sample(net, schedule, prepare_guided(net, cond, region_guidance), noise, steps, known, hold);
+}
+
+torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const GuidedConditions& g,
+                          const torch::Tensor& noise, int steps, const torch::Tensor& known, const torch::Tensor& hold) {
+  // noise, known: [B, L, X], hold: [B, L, 1] -> x0: [B, L, X]
+  torch::NoGradGuard no_grad;
+  if (!net->config().uses_diffusion()) return guided_x0(net, g, torch::zeros_like(noise), 0);
+  auto inpaint = [&](const torch::Tensor& x, int64_t t) {
+    if (!hold.defined()) return x;
     const double abar = schedule.alphas_cumprod[t].item<double>();
-    x = x.clone();
-    auto span = x.narrow(1, 0, K);
-    span.copy_(hold * (std::sqrt(abar) * known + std::sqrt(1.0 - abar) * noise_k) + (1 - hold) * span);
-    return x;
+    return hold * (std::sqrt(abar) * known + std::sqrt(1.0 - abar) * noise) + (1 - hold) * x;
   };
   const auto ts = ddim_timesteps(schedule.steps(), steps);
   auto x = inpaint(noise, ts.front());
   torch::Tensor x0;
   for (std::size_t i = 0; i < ts.size(); ++i) {
-    if (cfg) {
-      auto t = torch::full({2 * B}, ts[i], noise.options().dtype(torch::kLong));
-      auto out = net->denoise(audio_feat, torch::cat({x, x}, 0), t, subtitles);  // [2B, L, X]
-      auto x0_c = out.narrow(0, 0, B), x0_u = out.narrow(0, B, B);
-      x0 = x0_u + guidance * (x0_c - x0_u);
-    } else {
-      x0 = net->denoise(audio_feat, x, torch::full({B}, ts[i], noise.options().dtype(torch::kLong)), subtitles);
-    }
+    x0 = guided_x0(net, g, x, ts[i]);
     if (i + 1 == ts.size()) break;
-    const double abar = schedule.alphas_cumprod[ts[i]].item<double>();
-    const double abar_prev = schedule.alphas_cumprod[ts[i + 1]].item<double>();
-    auto eps = (x - std::sqrt(abar) * x0) / std::sqrt(1.0 - abar);
-    x = inpaint(std::sqrt(abar_prev) * x0 + std::sqrt(1.0 - abar_prev) * eps, ts[i + 1]);
+    x = inpaint(ddim_step(schedule, x, x0, ts[i], ts[i + 1]), ts[i + 1]);
   }
   return x0;
+}
+
+torch::Tensor ddim_step(const DiffusionSchedule& schedule, const torch::Tensor& x_t, const torch::Tensor& x0, int64_t t,
+                        int64_t t_prev) {
+  // x_t, x0: [..., X] -> x_{t_prev}: [..., X]
+  const double abar = schedule.alphas_cumprod[t].item<double>();
+  const double abar_prev = schedule.alphas_cumprod[t_prev].item<double>();
+  auto eps = (x_t - std::sqrt(abar) * x0) / std::sqrt(1.0 - abar);
+  return std::sqrt(abar_prev) * x0 + std::sqrt(1.0 - abar_prev) * eps;
 }
 
 Conditions to_device(const Conditions& cond, const torch::Device& device) {

@@ -183,7 +183,10 @@ class Think2SingNetImpl : public torch::nn::Module {
   struct SubtitleContext {
     std::array<torch::Tensor, 4> features, masks;
   };
-  SubtitleContext subtitle_context(const Conditions& cond);
+  // `one_by_one` encodes each description alone, so that its embedding does not depend on the other
+  // descriptions of the batch (a matrix product's rows can differ in the last bits with the rows
+  // beside them): sampling uses it, so that an edit leaves the windows it does not reach unchanged.
+  SubtitleContext subtitle_context(const Conditions& cond, bool one_by_one = false);
   // forward() with the audio encoder output audio_feat [B, L, D] and the subtitle context precomputed.
   torch::Tensor denoise(const torch::Tensor& audio_feat, const torch::Tensor& x_t, const torch::Tensor& t,
                         const SubtitleContext& subtitles);
@@ -228,22 +231,44 @@ struct DiffusionSchedule {
 // The DDIM timesteps for `steps` sampling steps: evenly spaced, descending, starting at T - 1.
 std::vector<int64_t> ddim_timesteps(int diffusion_steps, int steps);
 
+// One deterministic DDIM step (eta = 0) from diffusion step t to t_prev < t given the x0 prediction:
+// x_{t_prev} = sqrt(abar_prev) x0 + sqrt(1 - abar_prev) eps, eps = (x_t - sqrt(abar) x0) / sqrt(1 - abar).
+torch::Tensor ddim_step(const DiffusionSchedule& schedule, const torch::Tensor& x_t, const torch::Tensor& x0, int64_t t,
+                        int64_t t_prev);
+
 // Guidance weight per channel of x0 [X] from one weight per Region (eyebrows, eyes, mouth, neck): the
 // neck's channels get the neck's, each face region's intensities its own; direct-flame's shared face
 // channels get the largest face weight.
 torch::Tensor guidance_weights(const ModelConfig& c, const std::array<double, 4>& region_guidance);
 
-// Deterministic DDIM (eta = 0) from x_T = noise [B, L, X], with classifier-free guidance
-// x0 = x0_uncond + w (x0_cond - x0_uncond) per channel when any region's w != 1 (w from
-// guidance_weights; the unconditional pass drops every region; the conditional and unconditional
-// passes run as one batch of 2B). Returns the last x0 prediction [B, L, X].
-// Inpainting (long songs): `known` [B, K, X] (K <= L) holds the first K frames — before every
-// denoising step they are replaced by q(x_t | known) with the same noise (the replacement method of
-// MDM's in-betweening), softly: with weight falling from 1 to 0 over the K frames (raised cosine), so
-// the rest of the window continues them without a kink where the constraint ends.
+// The conditions of a batch of B windows made ready for sampling: the audio encoder's output and
+// the subtitle context, computed once for every DDIM step; with classifier-free guidance (any
+// region's w != 1, a model with subtitles) rows 0..B-1 are conditional and B..2B-1 have every
+// region dropped, so both passes run as one batch of 2B.
+struct GuidedConditions {
+  torch::Tensor audio_feat;                     // [B or 2B, L, D]
+  Think2SingNetImpl::SubtitleContext subtitles;  // features [B or 2B, L, D], masks [B or 2B, L]
+  torch::Tensor guidance;                       // [1, 1, X] per channel (guidance_weights); undefined: none
+  int64_t batch = 0;                            // B
+};
+GuidedConditions prepare_guided(Think2SingNet& net, const Conditions& cond, const std::array<double, 4>& region_guidance);
+
+// The x0 prediction of the B windows at diffusion step t, guided per channel:
+// x0 = x0_uncond + w (x0_cond - x0_uncond). x_t: [B, L, X] -> [B, L, X]
+torch::Tensor guided_x0(Think2SingNet& net, const GuidedConditions& cond, const torch::Tensor& x_t, int64_t t);
+
+// Deterministic DDIM (eta = 0) of B windows from x_T = noise [B, L, X] with guided_x0; the
+// regression baseline is one pass from a zero input at t = 0. Returns the last x0 prediction
+// [B, L, X]. Inpainting (the windows of a long song): where hold [B, L, 1] > 0 the frames are held to
+// `known` [B, L, X] — before every denoising step x_t becomes hold q(x_t | known) + (1 - hold) x_t with
+// the same noise (the replacement method of MDM's in-betweening), softly, so that the window
+// continues what is known without a kink where the constraint ends. Undefined hold: none.
 torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const Conditions& cond,
                           const torch::Tensor& noise, int steps, const std::array<double, 4>& region_guidance,
-                          const torch::Tensor& known = {});
+                          const torch::Tensor& known = {}, const torch::Tensor& hold = {});
+torch::Tensor ddim_sample(Think2SingNet& net, const DiffusionSchedule& schedule, const GuidedConditions& cond,
+                          const torch::Tensor& noise, int steps, const torch::Tensor& known = {},
+                          const torch::Tensor& hold = {});
 
 // Total number of parameters.
 int64_t count_parameters(const torch::nn::Module& m);

@@ -176,7 +176,8 @@ TEST(Animate, EditedSubtitleChangesTheMotionOnlyFromTheEdit) {
   EXPECT_EQ(test::read_file(edited_dir / "motion.npz"), test::read_file(again_dir / "motion.npz"));
   ASSERT_EQ(a.frames(), b.frames());
 
-  // frames before the window overlap of the edit (8 s) are unchanged
+  // frames before the window overlap of the edit (8 s) are unchanged, bit for bit: the windows there
+  // are sampled again (in the same batches as the edited ones) from the same inputs
   const std::size_t until = static_cast<std::size_t>(8.0 * a.fps);
   const std::size_t E = a.num_expressions;
   for (std::size_t t = 0; t < until; ++t) {

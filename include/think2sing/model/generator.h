@@ -5,11 +5,14 @@
 //
 // Any length (paper: fixed 4 s windows): the song is cut into windows of the training length that
 // overlap by `overlap` frames (default a quarter window; the last window is shifted back to end at
-// the last frame). Window 0 is sampled from noise; every later window is conditioned on the
-// overlap of the one before by inpainting (its first frames are held to the already generated x0
-// at every DDIM step) and the two are cross-faded (raised cosine) over the overlap, so there is no seam.
-// Window w's noise is seeded from (seed, w): frames before the first window an edit touches are
-// bit-identical. Memory is O(frames) (one window of activations at a time). Generated
+// the last frame). The windows that share no frame are sampled at once (model/window-sampler.h): the
+// even windows from noise, then the odd ones inpainted on both sides from them (their shared frames
+// held softly to the x0 already generated at every DDIM step), `window_batch` windows per denoiser
+// pass and the batches on the --threads workers; the windows are cross-faded (raised cosine) over
+// the shared frames, so there is no seam. Frame f's noise is seeded from (seed, the first window
+// that holds f). Deterministic for a seed and thread count (thread counts differ in the last bits,
+// ~1e-7); an edit changes the windows it touches and the windows beside them, nothing further.
+// Memory is O(frames) plus a batch of activations per worker. Generated
 // intensities are denormalised with the train split's mean window min/max (the GT range is unknown
 // at inference) for arch-1 models; arch-2 intensities carry their magnitude (a fixed scale of the
 // training split) and Intensity2Motion takes them alone. The neck pose is limited softly to
@@ -43,6 +46,7 @@ struct GenerateOptions {
   double region_weight(std::size_t r) const { return region_guidance[r] >= 0.0 ? region_guidance[r] : guidance; }
   int steps = 20;         // DDIM steps
   int overlap = -1;       // frames shared by consecutive windows; -1 = window / 4
+  int window_batch = 16;  // windows per denoiser pass (activations: O(window_batch) windows at a time)
 };
 
 // Soft limit of the generated neck pose per axis (degrees): values pass unchanged up to
