@@ -72,6 +72,7 @@ int run_program(int argc, const char* const* argv) {
   const auto& ui = ui_settings();
   set_log_level(ui.quiet ? LogLevel::kQuiet : ui.verbose ? LogLevel::kDebug : LogLevel::kInfo);
   set_compute_threads(ui.threads);
+  set_parallel_workers(ui.threads);
   try {
     if (!program->registry.run_selected(*program->app)) {
       std::fprintf(stderr, "%s", program->app->help().c_str());

@@ -204,7 +204,7 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   const std::vector<float> audio = audio_channels(features);
   const int L = std::min(g.window, T);
   const model::WindowLayout layout(T, L, window_starts(T, g.window, overlap(options)));
-  const int workers = compute_threads();
+  const int workers = options.workers > 0 ? options.workers : parallel_workers();
   auto& net = const_cast<model::GeneratorNet&>(g.net);
   std::array<double, 4> guidance;
   for (std::size_t r = 0; r < 4; ++r) guidance[r] = options.region_weight(r);

@@ -5,7 +5,10 @@
 #include <ATen/Context.h>
 #include <torch/version.h>
 
+#include <algorithm>
+#include <atomic>
 #include <sstream>
+#include <thread>
 
 namespace t2s {
 
@@ -26,5 +29,16 @@ void set_compute_threads(int threads) {
 }
 
 int compute_threads() { return at::get_num_threads(); }
+
+namespace {
+std::atomic<int> requested_workers{0};
+}  // namespace
+
+void set_parallel_workers(int requested) { requested_workers = std::max(0, requested); }
+
+int parallel_workers() {
+  const int r = requested_workers.load();
+  return r > 0 ? r : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 }  // namespace t2s

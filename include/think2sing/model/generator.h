@@ -47,6 +47,7 @@ struct GenerateOptions {
   int steps = 20;         // DDIM steps
   int overlap = -1;       // frames shared by consecutive windows; -1 = window / 4
   int window_batch = 16;  // windows per denoiser pass (activations: O(window_batch) windows at a time)
+  int workers = 0;        // threads sampling batches of windows side by side; 0 = parallel_workers()
 };
 
 // Soft limit of the generated neck pose per axis (degrees): values pass unchanged up to

@@ -7,12 +7,19 @@ namespace t2s {
 // Human-readable description of the compute backend: libtorch version, BLAS, threads, CUDA.
 std::string build_info();
 
-// Sets the number of intra-op threads (0 = leave libtorch's default: all cores).
+// Sets the number of intra-op threads (0 = leave libtorch's default, which is not always every core:
+// on the 2-core development VM libtorch starts with one).
 // libtorch's intra-op parallelism is OpenMP's, whose thread count belongs to the calling thread: a
 // worker thread can lower its own share without touching the others'.
 void set_compute_threads(int threads);
 
 // The calling thread's number of intra-op threads.
 int compute_threads();
+
+// The threads that sample windows side by side (model/window-sampler.h), each with one intra-op
+// thread, which is where two cores pay (docs/MODEL.md, speed): the user's --threads, 0 = every
+// core (the default until set). Process-wide.
+void set_parallel_workers(int requested);
+int parallel_workers();
 
 }  // namespace t2s
