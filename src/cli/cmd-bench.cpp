@@ -87,15 +87,12 @@ double animate_peak_rss_mib(const fs::path& song, const fs::path& out, const std
 nlohmann::json profile_generator(const Generator& generator, const Analysis& analysis, const GenerateOptions& g,
                                  const MachineInfo& machine, double seconds) {
   const int threads = compute_threads();
-  set_compute_threads(1);
   OpProfile p;
-  try {
+  {
+    const RestoreComputeThreads restore;
+    set_compute_threads(1);
     p = profile_ops([&] { generator.generate(analysis.frames, {}, g); });
-  } catch (...) {
-    set_compute_threads(threads);
-    throw;
   }
-  set_compute_threads(threads);
   const double achieved = p.gemm_gflop / seconds;  // GFLOP/s of matrix-product work over the timed run
   log_info("profile (one thread, under the profiler: {:.0f} ms): matrix products {:.1f} GFLOP, {:.0f} % of the ops' time; "
            "over the timed run {:.1f} GFLOP/s = {:.0f} % of sgemm {:.0f} GFLOP/s at {} threads",

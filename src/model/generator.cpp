@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <numeric>
 #include <sstream>
 
 #include "compute-device.h"
@@ -175,12 +176,9 @@ torch::Tensor song_noise(std::uint64_t seed, const model::WindowLayout& layout, 
 // `workers` threads, cross-faded -> [T, C] (on fn's device).
 torch::Tensor fuse_windows(const model::WindowLayout& layout, int max_batch, int workers,
                            const std::function<torch::Tensor(const std::vector<int>&)>& fn) {
-  const int W = layout.windows(), batch = model::batch_size(W, max_batch);
-  std::vector<std::vector<int>> batches;
-  for (int first = 0; first < W; first += batch) {
-    batches.emplace_back();
-    for (int w = first; w < std::min(W, first + batch); ++w) batches.back().push_back(w);
-  }
+  std::vector<int> all(static_cast<std::size_t>(layout.windows()));
+  std::iota(all.begin(), all.end(), 0);
+  const auto batches = model::split_batches(all, max_batch);
   std::vector<torch::Tensor> parts(batches.size());
   model::parallel_batches(static_cast<int>(batches.size()), workers,
                           [&](int k) { parts[static_cast<std::size_t>(k)] = fn(batches[static_cast<std::size_t>(k)]); });

@@ -82,17 +82,18 @@ int batch_size(int count, int max_batch) {
   return std::max(1, (count + n - 1) / std::max(1, n));
 }
 
+std::vector<std::vector<int>> split_batches(const std::vector<int>& windows, int max_batch) {
+  const int n = static_cast<int>(windows.size()), batch = batch_size(n, max_batch);
+  std::vector<std::vector<int>> batches;
+  for (int first = 0; first < n; first += batch)
+    batches.emplace_back(windows.begin() + first, windows.begin() + std::min(n, first + batch));
+  return batches;
+}
+
 void parallel_batches(int count, int workers, const std::function<void(int k)>& task) {
-  const int caller = compute_threads();
+  const RestoreComputeThreads restore;
   const int running = std::max(1, std::min(workers, count));
-  const int share = std::max(1, caller / running);
-  struct Restore {
-    int threads;
-    bool changed;
-    ~Restore() {
-      if (changed) set_compute_threads(threads);
-    }
-  } restore{caller, share != caller};
+  const int share = std::max(1, restore.threads() / running);
   parallel_for(static_cast<std::size_t>(count), running, [&](std::size_t k, int) {
     torch::NoGradGuard no_grad;  // grad mode is per thread
     if (share != compute_threads()) set_compute_threads(share);
@@ -111,23 +112,22 @@ torch::Tensor sample_windows(Think2SingNet& net, const DiffusionSchedule& schedu
   auto out = torch::empty({layout.windows(), layout.length(), X}, noise.options());
   int done = 0;
   for (const std::vector<int>& pass : layout.passes()) {
-    const int n = static_cast<int>(pass.size()), batch = batch_size(n, max_batch);
+    const auto batches = split_batches(pass, max_batch);
     // what the passes before made, and where
     const auto covered = weight_sum.squeeze(1) > 0;
     const auto known = sum / weight_sum.clamp_min(1e-12);
-    std::vector<torch::Tensor> x0((static_cast<std::size_t>(n) + batch - 1) / batch);
-    parallel_batches(static_cast<int>(x0.size()), workers, [&](int k) {
-      const std::vector<int> ws(pass.begin() + k * batch, pass.begin() + std::min(n, (k + 1) * batch));
+    std::vector<torch::Tensor> x0(batches.size());
+    parallel_batches(static_cast<int>(batches.size()), workers, [&](int k) {
+      const std::vector<int>& ws = batches[static_cast<std::size_t>(k)];
       const auto hold = done > 0 ? layout.hold_weights(covered, ws).to(noise.device()) : torch::Tensor();
       x0[static_cast<std::size_t>(k)] = ddim_sample(net, schedule, prepare(ws), layout.gather(noise, ws), steps,
                                                     hold.defined() ? layout.gather(known, ws) : torch::Tensor(), hold);
     });
-    for (std::size_t k = 0; k < x0.size(); ++k) {  // in order: the sum does not depend on the threads
-      const std::vector<int> ws(pass.begin() + static_cast<int>(k) * batch, pass.begin() + std::min(n, static_cast<int>(k + 1) * batch));
-      layout.accumulate(sum, weight_sum, x0[k], ws);
-      for (std::size_t i = 0; i < ws.size(); ++i) out[ws[i]].copy_(x0[k][static_cast<int64_t>(i)]);
+    for (std::size_t k = 0; k < batches.size(); ++k) {  // in order: the sum does not depend on the threads
+      layout.accumulate(sum, weight_sum, x0[k], batches[k]);
+      for (std::size_t i = 0; i < batches[k].size(); ++i) out[batches[k][i]].copy_(x0[k][static_cast<int64_t>(i)]);
     }
-    done += n;
+    done += static_cast<int>(pass.size());
     progress(done, layout.windows(), "windows");
   }
   return out;

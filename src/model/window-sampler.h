@@ -62,6 +62,8 @@ class WindowLayout {
 // batches as even as can be and, from two windows on, an even number of them (two workers share
 // them evenly). It depends on the count alone, never on the threads, so the output does not either.
 int batch_size(int count, int max_batch);
+// `windows` cut into consecutive batches of batch_size(windows.size(), max_batch).
+std::vector<std::vector<int>> split_batches(const std::vector<int>& windows, int max_batch);
 
 // task(k) for k in [0, count) on up to `workers` threads (core/parallel.h), without autograd, each
 // thread's libtorch ops on a share of the caller's intra-op threads (one each when every worker is

@@ -299,13 +299,9 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   std::atomic<std::size_t> done{0};
   // The workers share the caller's intra-op threads: W workers each running all of them would
   // oversubscribe the cores, and OpenMP's spinning teams then slow every worker down.
-  const int caller_threads = compute_threads();
+  const RestoreComputeThreads restore;
   const std::size_t running = std::min<std::size_t>(static_cast<std::size_t>(workers), clips.size());
-  const int share = std::max(1, caller_threads / static_cast<int>(std::max<std::size_t>(running, 1)));
-  struct RestoreThreads {
-    int threads;
-    ~RestoreThreads() { set_compute_threads(threads); }
-  } restore{caller_threads};
+  const int share = std::max(1, restore.threads() / static_cast<int>(std::max<std::size_t>(running, 1)));
   parallel_for(clips.size(), workers, [&](std::size_t c, int worker) {
     WorkerState& s = states[static_cast<std::size_t>(worker)];
     if (!s.offline) {
