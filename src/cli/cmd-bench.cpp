@@ -95,9 +95,9 @@ nlohmann::json profile_generator(const Generator& generator, const Analysis& ana
   }
   const double achieved = p.gemm_gflop / seconds;  // GFLOP/s of matrix-product work over the timed run
   log_info("profile (one thread, under the profiler: {:.0f} ms): matrix products {:.1f} GFLOP, {:.0f} % of the ops' time; "
-           "over the timed run {:.1f} GFLOP/s = {:.0f} % of sgemm {:.0f} GFLOP/s at {} threads",
-           p.wall_ms, p.gemm_gflop, 100.0 * p.gemm_ms / p.self_ms, achieved, 100.0 * achieved / machine.sgemm_gflops,
-           machine.sgemm_gflops, threads);
+           "over the timed run ({} sampling workers) {:.1f} GFLOP/s = {:.0f} % of sgemm {:.0f} GFLOP/s on {} intra-op threads",
+           p.wall_ms, p.gemm_gflop, 100.0 * p.gemm_ms / p.self_ms, parallel_workers(), achieved,
+           100.0 * achieved / machine.sgemm_gflops, machine.sgemm_gflops, threads);
   nlohmann::json ops = nlohmann::json::array();
   for (std::size_t i = 0; i < p.ops.size() && i < 20; ++i) {
     const OpTime& op = p.ops[i];
@@ -106,7 +106,7 @@ nlohmann::json profile_generator(const Generator& generator, const Analysis& ana
     log_info("  {:<28} {:>5.1f} % {:>8} calls", op.name, 100.0 * op.self_ms / p.self_ms, op.calls);
   }
   return {{"profiled_wall_ms", p.wall_ms}, {"ops_self_ms", p.self_ms}, {"gemm_share", p.gemm_ms / p.self_ms},
-          {"gemm_gflop", p.gemm_gflop}, {"gemm_gflops_over_timed_run", achieved},
+          {"gemm_gflop", p.gemm_gflop}, {"gemm_gflops_over_timed_run", achieved}, {"sampling_workers", parallel_workers()},
           {"share_of_sgemm_peak", achieved / machine.sgemm_gflops}, {"top_ops", ops}};
 }
 
