@@ -81,8 +81,9 @@ void add_dataset_command(CLI::App& root, CommandRegistry& registry) {
       ->required()
       ->check(CLI::ExistingDirectory);
   build->add_option("--shard", o->shard, "Process only shard i of n (\"i/n\", 0-based) for cluster job arrays");
-  build->add_option("--features-from", o->features_from, "The model's audio features from the clean vocal stem or the mix (lines and subtitles are always the vocal's)")
-      ->check(CLI::IsMember({"vocal", "mix"}))
+  build->add_option("--features-from", o->features_from, "The model's audio features from the clean vocal stem, the mix, or the vocal estimate of the mix (`separated`, as "
+                 "--separate-vocals gives at inference); lines and subtitles are always the vocal's")
+      ->check(CLI::IsMember({"vocal", "mix", "separated"}))
       ->capture_default_str();
   add_head_option(build, &o->head);
   add_seed_option(build, &o->seed);

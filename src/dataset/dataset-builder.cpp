@@ -102,6 +102,13 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
     AnalysisOptions mo;
     mo.fps = ao.fps;
     write_frame_features(out / "features.t2sf", analyze_audio(mix, mo).frames);
+  } else if (features_from == "separated") {
+    // The model hears the vocal estimate of the mix (of the voice alone when the song has no band), as
+    // `animate --separate-vocals` gives it at inference.
+    AnalysisOptions so;
+    so.fps = ao.fps;
+    so.separate_vocals = true;
+    write_frame_features(out / "features.t2sf", analyze_audio(fs::exists(mix) ? mix : audio, so).frames);
   }
   r.duration = analysis.duration;
   r.silence_rate = analysis.silence_rate;

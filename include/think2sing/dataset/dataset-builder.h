@@ -26,8 +26,9 @@ struct DatasetBuildOptions {
   std::uint64_t split_seed = 0;
   int threads = 1;
   // Where the model's frame features (features.t2sf) come from when a clip has both stems:
-  // "vocal" (the clean vocal, as the lines and their descriptors always are) or "mix" (what a
-  // user's recording sounds like: the voice over the band).
+  // "vocal" (the clean vocal, as the lines and their descriptors always are), "mix" (what a
+  // user's recording sounds like: the voice over the band) or "separated" (the vocal estimate of
+  // the mix, or of the voice alone when a clip has no mix: what `--separate-vocals` hears).
   std::string features_from = "vocal";
 };
 
