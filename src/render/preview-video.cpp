@@ -144,9 +144,16 @@ void PreviewFrameRenderer::draw_head(const MotionSequence& motion, double time, 
 }
 
 RgbImage PreviewFrameRenderer::render(std::int64_t index) {
+  RgbImage frame;
+  render(index, frame);
+  return frame;
+}
+
+void PreviewFrameRenderer::render(std::int64_t index, RgbImage& frame) {
   const double time = static_cast<double>(index) / options_.fps;
   const int scale = text_scale(options_.size);
-  RgbImage frame(width(), height());
+  if (frame.width != width() || frame.height != height()) frame = RgbImage(width(), height());
+  // Every pixel is written below (the panels cover the frame), so a reused frame needs no clearing.
   draw_head(motion_, time, frame, 0);
   draw_panel_label(frame, 0, options_.size, options_.label, scale);
   if (options_.compare) {
@@ -157,19 +164,20 @@ RgbImage PreviewFrameRenderer::render(std::int64_t index) {
     }
   }
   if (!options_.subtitles.empty()) draw_subtitle_captions(frame, current_subtitles(options_.subtitles, time), scale);
-  return frame;
 }
 
 namespace {
 
 // Renders frames [0, total) on `threads` workers, at most `window` ahead of the consumer, and hands
-// them to `consume` in order on the calling thread.
+// them to `consume` in order on the calling thread. Consumed frames go back to the workers to be
+// drawn over, so no frame buffer is allocated after the first `window`.
 template <typename MakeRenderer, typename Consume>
 void render_in_order(std::int64_t total, int threads, MakeRenderer make_renderer, Consume consume) {
   const std::int64_t window = 2 * threads + 2;
   std::mutex mutex;
   std::condition_variable changed;
   std::map<std::int64_t, RgbImage> ready;
+  std::vector<RgbImage> spare;
   std::int64_t next_claim = 0, consumed = 0;
   bool stop = false;
   std::exception_ptr failure;
@@ -179,13 +187,18 @@ void render_in_order(std::int64_t total, int threads, MakeRenderer make_renderer
       auto renderer = make_renderer();
       for (;;) {
         std::int64_t index;
+        RgbImage frame;
         {
           std::unique_lock lock(mutex);
           changed.wait(lock, [&] { return stop || next_claim < consumed + window; });
           if (stop || next_claim >= total) return;
           index = next_claim++;
+          if (!spare.empty()) {
+            frame = std::move(spare.back());
+            spare.pop_back();
+          }
         }
-        RgbImage frame = renderer->render(index);
+        renderer->render(index, frame);
         std::lock_guard lock(mutex);
         ready.emplace(index, std::move(frame));
         changed.notify_all();
@@ -221,6 +234,8 @@ void render_in_order(std::int64_t total, int threads, MakeRenderer make_renderer
       }
       changed.notify_all();
       consume(i, frame);
+      std::lock_guard lock(mutex);
+      spare.push_back(std::move(frame));
     }
   } catch (...) {
     stop_workers();

@@ -206,5 +206,44 @@ TEST(Rasterizer, EncodesSrgbExactlyAndResolvesIntoARectangle) {
   EXPECT_EQ(canvas.at(2, 2)[0], 0);
 }
 
+// A flat square facing an orthographic camera, drawn into 16 x 16 pixels with 2 x 2 samples:
+// pixels inside are the square's colour, pixels outside the backdrop, a pixel its edge crosses a
+// mix; one draw per clear, and a frame drawn again after clear() is the same as the first (the
+// per-sample buffers went back to empty).
+TEST(Rasterizer, MultisamplesEdgesAndRestartsCleanAfterClear) {
+  const std::vector<float> positions = {-0.0325f, -0.2f, 0.0f, 0.2f, -0.2f, 0.0f, 0.2f, 0.2f, 0.0f, -0.0325f, 0.2f, 0.0f};
+  const std::vector<std::array<int, 3>> faces = {{0, 1, 2}, {0, 2, 3}};
+  MeshView mesh;
+  mesh.positions = positions.data();
+  mesh.num_vertices = 4;
+  mesh.faces = &faces;
+  mesh.uniform_color = {0.9f, 0.9f, 0.9f};
+  Camera camera;
+  camera.fov_y_degrees = 0.0f;  // orthographic, 0.3 m tall: 16 px = 0.3 m
+  camera.ortho_height = 0.3f;
+  Lighting light;
+  light.lights = {{{0.0f, 0.0f, 1.0f}, {1.0f, 1.0f, 1.0f}}};
+  light.ambient = {0.0f, 0.0f, 0.0f};
+  light.specular = 0.0f;
+  const Vec3f dark{0.0f, 0.0f, 0.0f};
+  Rasterizer r(16, 16, 2);
+  r.clear(dark, dark);
+  r.draw(mesh, camera, light);
+  EXPECT_THROW(r.draw(mesh, camera, light), InternalError);
+  const RgbImage first = r.resolve();
+  // The visible x is [-0.15, 0.15] m; the square's left edge at -0.0325 m falls at pixel
+  // 8 * (1 - 0.0325 / 0.15) = 6.27: pixel 5 is backdrop, pixel 6 is crossed (its samples at 6.25
+  // out, 6.75 in: half covered), pixels 7 on inside.
+  const int y = 8;
+  EXPECT_EQ(first.at(5, y)[0], 0);
+  EXPECT_GT(first.at(6, y)[0], 100);
+  EXPECT_LT(first.at(6, y)[0], first.at(7, y)[0] - 20);
+  EXPECT_EQ(first.at(7, y)[0], first.at(12, y)[0]);
+  r.clear(dark, dark);
+  EXPECT_EQ(r.resolve().at(7, y)[0], 0);  // cleared: the backdrop again
+  r.draw(mesh, camera, light);
+  EXPECT_EQ(r.resolve().pixels, first.pixels);
+}
+
 }  // namespace
 }  // namespace t2s

@@ -1,13 +1,17 @@
 #pragma once
-// A small CPU rasterizer for previews: z-buffered triangles with smooth (per-pixel interpolated
-// normal) Lambert shading under a studio key/fill/rim light plus ambient, perspective or
-// orthographic camera, supersampled for anti-aliasing. Shading is deferred: a visibility pass
-// finds each sample's nearest face, then only visible samples are lit.
+// A small CPU rasterizer for previews: z-buffered triangles lit under a studio key/fill/rim light
+// plus ambient (Lambert + Blinn-Phong at the vertices, the light and the albedo interpolated
+// perspective-correctly across each face), perspective or orthographic camera, supersampled for
+// anti-aliasing. Shading is deferred: a visibility pass finds each sample's nearest face, then
+// only visible samples are coloured, and a pixel whose samples all see one face is coloured once,
+// at its centre (multisampling: edges are anti-aliased, interiors cost one shading per pixel).
+// The frame is resolved to 8-bit sRGB as it is shaded, so no per-sample colour buffer exists.
 //
 // Not thread-safe per object; separate Rasterizers may run on separate threads.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "think2sing/render/png-writer.h"
@@ -55,9 +59,13 @@ class Rasterizer {
  public:
   // Output size in pixels; `supersample` x `supersample` samples per pixel.
   Rasterizer(int width, int height, int supersample = 3);
+  ~Rasterizer();
+  Rasterizer(Rasterizer&&) noexcept;
+  Rasterizer& operator=(Rasterizer&&) noexcept;
 
-  // Vertical gradient background (linear RGB), clears depth.
+  // Vertical gradient background (linear RGB); forgets the mesh drawn since the last clear.
   void clear(const Vec3f& top, const Vec3f& bottom);
+  // Draws one mesh over the background: once per clear() (InternalError otherwise).
   void draw(const MeshView& mesh, const Camera& camera, const Lighting& lighting);
   // Box-filtered, sRGB-encoded 8-bit image.
   RgbImage resolve() const;
@@ -65,12 +73,23 @@ class Rasterizer {
   void resolve_into(RgbImage& image, int x, int y) const;
 
  private:
+  // The backdrop's 8-bit colour for pixel row y (one colour per row: the gradient is vertical).
+  const std::uint8_t* backdrop(int y) const { return backdrop_.data() + static_cast<std::size_t>(y) * 3; }
+
   int width_, height_, ss_;
-  int w_, h_;                      // sample grid
-  std::vector<float> color_;       // [h_ * w_ * 3], linear
-  std::vector<float> depth_;       // [h_ * w_], camera distance
-  std::vector<std::int32_t> face_;  // [h_ * w_], the face drawn by the current draw(), -1 = none
-  std::vector<float> weights_;     // [h_ * w_ * 2], its barycentric weights w0, w1
+  int w_, h_;                        // sample grid
+  std::vector<Vec3f> background_;    // [h_], the gradient's linear colour of each sample row
+  std::vector<std::uint8_t> backdrop_;  // [height_ * 3], each pixel row's resolved backdrop
+  RgbImage drawn_;                   // [height_, width_]: the resolved frame inside drawn_x0_..y1_
+  int drawn_x0_ = 0, drawn_y0_ = 0, drawn_x1_ = -1, drawn_y1_ = -1;  // pixels draw() wrote (inclusive)
+  bool has_mesh_ = false;            // draw() ran since the last clear()
+  // Per sample, used inside draw() only and left at their empty values between draws:
+  // nearness of the nearest surface (affine on the screen: 1 / camera depth, or -depth when
+  // orthographic; -inf = none) and its face (-1 = none).
+  std::vector<float> near_;
+  std::vector<std::int32_t> face_;
+  struct Scratch;                    // draw()'s per-vertex and per-face arrays, kept between frames
+  std::unique_ptr<Scratch> scratch_;
 };
 
 }  // namespace t2s
