@@ -12,6 +12,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(THINK2SING_TESTS "Build the tests" ON)
 option(THINK2SING_BENCH "Build the benchmarks" ON)
+# Unity batches for the libtorch and CLI11 files (below): a fresh build takes less time, an edit to
+# one of those files recompiles its batch. OFF for day-to-day development if that matters more.
+option(T2S_UNITY_BUILD "Compile the libtorch and CLI11 files in unity batches" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 
@@ -37,11 +40,28 @@ t2s_stage_sources(T2S_TORCH_SOURCES ${T2S_TORCH_STAGES})
 add_library(think2sing_torch STATIC ${T2S_TORCH_SOURCES})
 target_link_libraries(think2sing_torch PUBLIC think2sing_lib ${TORCH_LIBRARIES})
 
+# Build time from a fresh clone (`make demo`): most of it is libtorch's headers (15 of the 22 CPU
+# seconds of src/model/generator.cpp) and CLI11's (header-only: 9-13 s in each subcommand's file).
+# The files that include them are compiled in a few unity batches, so each batch parses them once.
+set(T2S_TORCH_UNITY_GROUPS
+  "model/think2sing-net model/window-sampler model/generator model/script-encoder model/compute-device"
+  "train/trainer train/process-group runtime/op-profile runtime/machine-info runtime/build-info")
+set(T2S_GROUP 0)
+foreach(group ${T2S_TORCH_UNITY_GROUPS})
+  string(REPLACE " " ";" group ${group})
+  foreach(file ${group})
+    set_source_files_properties(${CMAKE_SOURCE_DIR}/src/${file}.cpp PROPERTIES UNITY_GROUP torch${T2S_GROUP})
+  endforeach()
+  math(EXPR T2S_GROUP "${T2S_GROUP} + 1")
+endforeach()
+set_target_properties(think2sing_torch PROPERTIES UNITY_BUILD ${T2S_UNITY_BUILD} UNITY_BUILD_MODE GROUP)
+
 # ---- the one program ----
 file(GLOB T2S_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 list(REMOVE_ITEM T2S_CLI_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
 add_library(think2sing_cli STATIC ${T2S_CLI_SOURCES})
 target_link_libraries(think2sing_cli PUBLIC think2sing_torch CLI11::CLI11)
+set_target_properties(think2sing_cli PROPERTIES UNITY_BUILD ${T2S_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 add_executable(think2sing ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
 target_link_libraries(think2sing PRIVATE think2sing_cli)
 
