@@ -45,6 +45,7 @@ void add_vocals_options(CLI::App* app, std::string* stem, bool* separate) {
                      ->check(CLI::ExistingFile);
   app->add_flag("--separate-vocals", *separate,
                 "Analyse a vocal estimate of the input (centre, harmonic-percussive, f0 comb) instead of the input as it is")
+      ->envname("THINK2SING_SEPARATE_VOCALS")
       ->excludes(vocals);
 }
 
