@@ -192,6 +192,8 @@ void parse_shard(const std::string& text, int* index, int* count) {
 }
 
 DatasetBuildSummary build_dataset(const DatasetBuildOptions& o, const Progress& progress) {
+  if (o.features_from != "vocal" && o.features_from != "mix" && o.features_from != "separated")
+    throw UserError("dataset build: features come from \"vocal\", \"mix\" or \"separated\", not \"" + o.features_from + "\"");
   auto clips = list_clips(o.corpus);
   if (clips.empty()) throw InputError(o.corpus.string(), "holds no clip folders with a motion.npz");
   std::vector<fs::path> mine;

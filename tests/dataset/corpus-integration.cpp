@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <set>
 
@@ -193,6 +194,41 @@ TEST_F(Corpus, RebuildSkipsFinishedClipsAndShardsMerge) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(dataset_clips(root / "merged", "train"), dataset_clips(root / "data", "train"));
   EXPECT_EQ(dataset_clips(root / "merged", "test"), dataset_clips(root / "data", "test"));
+}
+
+// --features-from: the model's features from the mix or from the vocal estimate of the mix, while
+// the lines and the subtitles stay the vocal's (the same bytes as the default build's).
+TEST_F(Corpus, FeaturesFromTheMixOrItsVocalEstimateLeaveTheLinesAlone) {
+  const auto clips = dataset_clips(root / "data", "train");
+  ASSERT_FALSE(clips.empty());
+  const std::string clip = clips.front();
+  const fs::path one = root / "one-clip";
+  fs::create_directories(one);
+  fs::copy(root / "corpus" / clip, one / clip, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  ASSERT_TRUE(fs::exists(one / clip / "mix.wav"));
+  const FrameFeatures vocal = read_frame_features(root / "data" / "clips" / clip / "features.t2sf");
+  std::map<std::string, FrameFeatures> features;
+  for (const std::string from : {"mix", "separated"}) {
+    const fs::path out = root / ("features-" + from);
+    fs::remove_all(out);  // a finished clip would be skipped
+    const auto r = test::run_think2sing("-q dataset build " + one.string() + " --features-from " + from + " -o " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* file : {"lines.srt", "subtitles.srt"}) {  // analysis.json names its source folder
+      EXPECT_EQ(read_text_file(out / "clips" / clip / file), read_text_file(root / "data" / "clips" / clip / file)) << from << " " << file;
+    }
+    features[from] = read_frame_features(out / "clips" / clip / "features.t2sf");
+    EXPECT_EQ(features[from].frames(), vocal.frames()) << from;
+  }
+  // Three different hearings of the song: mean loudness differs (the band adds level, the estimate removes some).
+  auto mean_loudness = [](const FrameFeatures& f) {
+    double s = 0.0;
+    for (float v : f.loudness_dbfs) s += v;
+    return s / static_cast<double>(f.loudness_dbfs.size());
+  };
+  EXPECT_GT(std::abs(mean_loudness(features["mix"]) - mean_loudness(vocal)), 0.5);
+  EXPECT_GT(std::abs(mean_loudness(features["separated"]) - mean_loudness(features["mix"])), 0.5);
+  const auto r = test::run_think2sing("-q dataset build " + one.string() + " --features-from stems -o " + (root / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
 // synth --lyric-disjoint: test songs sing only lines no training song sings, and `dataset build`
