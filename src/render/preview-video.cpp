@@ -144,16 +144,9 @@ void PreviewFrameRenderer::draw_head(const MotionSequence& motion, double time, 
 }
 
 RgbImage PreviewFrameRenderer::render(std::int64_t index) {
-  RgbImage frame;
-  render(index, frame);
-  return frame;
-}
-
-void PreviewFrameRenderer::render(std::int64_t index, RgbImage& frame) {
   const double time = static_cast<double>(index) / options_.fps;
   const int scale = text_scale(options_.size);
-  if (frame.width != width() || frame.height != height()) frame = RgbImage(width(), height());
-  // Every pixel is written below (the panels cover the frame), so a reused frame needs no clearing.
+  RgbImage frame(width(), height());
   draw_head(motion_, time, frame, 0);
   draw_panel_label(frame, 0, options_.size, options_.label, scale);
   if (options_.compare) {
@@ -164,20 +157,19 @@ void PreviewFrameRenderer::render(std::int64_t index, RgbImage& frame) {
     }
   }
   if (!options_.subtitles.empty()) draw_subtitle_captions(frame, current_subtitles(options_.subtitles, time), scale);
+  return frame;
 }
 
 namespace {
 
 // Renders frames [0, total) on `threads` workers, at most `window` ahead of the consumer, and hands
-// them to `consume` in order on the calling thread. Consumed frames go back to the workers to be
-// drawn over, so no frame buffer is allocated after the first `window`.
+// them to `consume` in order on the calling thread.
 template <typename MakeRenderer, typename Consume>
 void render_in_order(std::int64_t total, int threads, MakeRenderer make_renderer, Consume consume) {
   const std::int64_t window = 2 * threads + 2;
   std::mutex mutex;
   std::condition_variable changed;
   std::map<std::int64_t, RgbImage> ready;
-  std::vector<RgbImage> spare;
   std::int64_t next_claim = 0, consumed = 0;
   bool stop = false;
   std::exception_ptr failure;
@@ -187,18 +179,13 @@ void render_in_order(std::int64_t total, int threads, MakeRenderer make_renderer
       auto renderer = make_renderer();
       for (;;) {
         std::int64_t index;
-        RgbImage frame;
         {
           std::unique_lock lock(mutex);
           changed.wait(lock, [&] { return stop || next_claim < consumed + window; });
           if (stop || next_claim >= total) return;
           index = next_claim++;
-          if (!spare.empty()) {
-            frame = std::move(spare.back());
-            spare.pop_back();
-          }
         }
-        renderer->render(index, frame);
+        RgbImage frame = renderer->render(index);
         std::lock_guard lock(mutex);
         ready.emplace(index, std::move(frame));
         changed.notify_all();
@@ -234,8 +221,6 @@ void render_in_order(std::int64_t total, int threads, MakeRenderer make_renderer
       }
       changed.notify_all();
       consume(i, frame);
-      std::lock_guard lock(mutex);
-      spare.push_back(std::move(frame));
     }
   } catch (...) {
     stop_workers();

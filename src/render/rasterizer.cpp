@@ -75,6 +75,13 @@ struct ScreenVertex {
   float nearness;  // the z-buffer's key, affine on the screen: inv_z, or -depth when orthographic
 };
 
+// Screen-space barycentric weights (w0, w1) of point (px, py) in face (a, b, c); w2 = 1 - w0 - w1.
+std::array<float, 2> edge_weights(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, float inv_area,
+                                  float px, float py) {
+  return {((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv_area,
+          ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv_area};
+}
+
 }  // namespace
 
 Lighting Lighting::studio() {
@@ -215,8 +222,7 @@ void Rasterizer::draw(const MeshView& mesh, const Camera& camera, const Lighting
     const float px0 = static_cast<float>(x0) + 0.5f, last = static_cast<float>(x1 - x0);
     for (int y = y0; y <= y1; ++y) {
       const float py = static_cast<float>(y) + 0.5f;
-      float w0 = ((b.x - px0) * (c.y - py) - (b.y - py) * (c.x - px0)) * inv_area;
-      float w1 = ((c.x - px0) * (a.y - py) - (c.y - py) * (a.x - px0)) * inv_area;
+      auto [w0, w1] = edge_weights(a, b, c, inv_area, px0, py);
       // The row's span where every weight is >= 0 (t = x - x0), widened by a hundredth of a
       // sample against rounding; the per-sample test below stays the judge.
       const float w[3] = {w0, w1, 1.0f - w0 - w1};
@@ -298,9 +304,7 @@ void Rasterizer::draw(const MeshView& mesh, const Camera& camera, const Lighting
     const auto& f = faces[static_cast<std::size_t>(face)];
     const auto i0 = static_cast<std::size_t>(f[0]), i1 = static_cast<std::size_t>(f[1]), i2 = static_cast<std::size_t>(f[2]);
     const ScreenVertex &a = sv[i0], &b = sv[i1], &c = sv[i2];
-    const float inv_area = inv_areas[static_cast<std::size_t>(face)];
-    const float s0 = ((b.x - px) * (c.y - py) - (b.y - py) * (c.x - px)) * inv_area;
-    const float s1 = ((c.x - px) * (a.y - py) - (c.y - py) * (a.x - px)) * inv_area;
+    const auto [s0, s1] = edge_weights(a, b, c, inv_areas[static_cast<std::size_t>(face)], px, py);
     const float q0 = s0 * a.inv_z, q1 = s1 * b.inv_z, q2 = (1.0f - s0 - s1) * c.inv_z;
     const float inv_qs = 1.0f / (q0 + q1 + q2);
     const float w0 = q0 * inv_qs, w1 = q1 * inv_qs, w2 = q2 * inv_qs;

@@ -73,8 +73,6 @@ class PreviewFrameRenderer {
   int height() const;  // size
   // Frame `index` (time index / fps).
   RgbImage render(std::int64_t index);
-  // The same drawn into `frame` (reallocated only when its size differs): for reusing buffers.
-  void render(std::int64_t index, RgbImage& frame);
 
  private:
   void draw_head(const MotionSequence& motion, double time, RgbImage& frame, int panel_x);
