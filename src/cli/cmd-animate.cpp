@@ -26,6 +26,7 @@ struct AnimateOptions {
   int overlap = GenerateOptions{}.overlap;
   std::string device = "auto";
   bool no_video = false;
+  bool free_jaw = false;
   std::string output;
 };
 
@@ -45,6 +46,7 @@ void run_animate_command(const AnimateOptions& o) {
   if (o.guidance_given) r.generate.region_guidance = {-1.0, -1.0, -1.0, -1.0};
   parse_region_guidance(o.region_guidance, &r.generate.region_guidance);
   r.generate.steps = o.steps;
+  r.generate.jaw_follows_voice = !o.free_jaw;
   r.generate.overlap = o.overlap;
   r.device = o.device;
   r.video = !o.no_video;
@@ -76,6 +78,7 @@ void add_animate_command(CLI::App& root, CommandRegistry& registry) {
   add_guidance_option(cmd, &o->guidance)->each([o](const std::string&) { o->guidance_given = true; });
   add_region_guidance_option(cmd, &o->region_guidance);
   add_steps_option(cmd, &o->steps);
+  add_free_jaw_option(cmd, &o->free_jaw);
   cmd->add_option("--overlap", o->overlap,
                   "Frames shared by consecutive generation windows (inpainted and cross-faded); -1 = a quarter window")
       ->check(CLI::Range(-1, 4096));

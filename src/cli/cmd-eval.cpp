@@ -22,6 +22,7 @@ struct EvalOptions {
   double guidance = GenerateOptions{}.guidance;
   bool guidance_given = false;  // --guidance: every region
   std::string region_guidance;
+  bool free_jaw = false;
   std::string rows = "all";
   int max_clips = 0;
   LlmOptions llm;
@@ -40,6 +41,7 @@ void run_eval(const EvalOptions& o) {
   r.guidance = o.guidance;
   if (o.guidance_given) r.region_guidance = {-1.0, -1.0, -1.0, -1.0};
   parse_region_guidance(o.region_guidance, &r.region_guidance);
+  r.jaw_follows_voice = !o.free_jaw;
   r.gt_rows_only = o.rows == "gt";
   r.max_clips = o.max_clips;
   r.output_dir = o.output;
@@ -86,6 +88,7 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
                   "seeds.md; each seed's report in seed-S/); replaces --seed");
   add_guidance_option(cmd, &o->guidance)->each([o](const std::string&) { o->guidance_given = true; });
   add_region_guidance_option(cmd, &o->region_guidance);
+  add_free_jaw_option(cmd, &o->free_jaw);
   cmd->add_option("--rows", o->rows,
                   "Rows: all, or gt = only mean GT and the model with GT subtitles (plus --baselines/--oracle), e.g. for "
                   "guidance sweeps")

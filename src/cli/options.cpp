@@ -98,6 +98,12 @@ CLI::Option* add_region_guidance_option(CLI::App* app, std::string* value) {
       });
 }
 
+CLI::Option* add_free_jaw_option(CLI::App* app, bool* value) {
+  return app->add_flag("--free-jaw", *value,
+                       "Leave the jaw as the generator made it (by default it closes where no voice sings and stays open through sung notes)")
+      ->envname("THINK2SING_FREE_JAW");
+}
+
 void parse_region_guidance(const std::string& text, std::array<double, 4>* weights) {
   std::size_t pos = 0;
   while (pos <= text.size() && !text.empty()) {

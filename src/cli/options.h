@@ -38,6 +38,8 @@ CLI::Option* add_subtitles_option(CLI::App* app, std::string* value);
 CLI::Option* add_guidance_option(CLI::App* app, double* value);
 // --region-guidance "eyebrows=3,mouth=2": per-region guidance weights (the others keep --guidance).
 CLI::Option* add_region_guidance_option(CLI::App* app, std::string* value);
+// --free-jaw: the jaw as Intensity2Motion made it, not gated by the voice (GenerateOptions::jaw_follows_voice).
+CLI::Option* add_free_jaw_option(CLI::App* app, bool* value);
 // Parses that option's text into `weights` (Region order; entries not named are left as they are).
 void parse_region_guidance(const std::string& text, std::array<double, 4>* weights);
 CLI::Option* add_steps_option(CLI::App* app, int* value);

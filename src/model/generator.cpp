@@ -12,6 +12,7 @@
 #include "think2sing/intensity/motion-intensity.h"
 #include "think2sing/model/checkpoint-file.h"
 #include "think2sing/model/model-inputs.h"
+#include "think2sing/motion/jaw-voicing.h"
 #include "think2sing/runtime/build-info.h"
 
 namespace t2s {
@@ -241,6 +242,7 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
       out.neck_pose[static_cast<std::size_t>(f) * 3 + j] =
           static_cast<float>(limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j]));
   denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
+  if (options.jaw_follows_voice) apply_jaw_voicing(out, jaw_voicing(features), g.stats.motion_mean[static_cast<std::size_t>(E)]);
   return out;
 }
 

@@ -170,7 +170,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
                  {"head_model", generator.head_model()}, {"window_frames", generator.window()}}},
       {"subtitles", subtitles_info},
       {"generate", {{"seed", r.generate.seed}, {"guidance", r.generate.guidance}, {"region_guidance", region_guidance},
-                    {"steps", r.generate.steps},
+                    {"steps", r.generate.steps}, {"jaw_follows_voice", r.generate.jaw_follows_voice},
                     {"overlap_frames", overlap},
                     {"windows", starts.size()},
                     {"seam", {{"joins", seam.joins}, {"seamless", seam.seamless()},

@@ -229,6 +229,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   g.seed = q.seed;
   g.guidance = q.guidance;
   g.region_guidance = q.region_guidance;
+  g.jaw_follows_voice = q.jaw_follows_voice;
   auto evaluate_clip = [&](std::size_t c, const AgraIndex& idx, SingCotBackend& offline, SingCotBackend* llm) {
     const fs::path dir = q.data_dir / "clips" / clips[c];
     const ClipRecord rec = read_clip_record(dir / "record.json");
@@ -338,6 +339,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   nlohmann::json report = {{"data", q.data_dir.string()}, {"split", q.split}, {"clips", clips},
                            {"model", bundle.model.string()}, {"seed", q.seed}, {"guidance", q.guidance},
                            {"region_guidance", {g.region_weight(0), g.region_weight(1), g.region_weight(2), g.region_weight(3)}},
+                           {"jaw_follows_voice", g.jaw_follows_voice},
                            {"rows", nlohmann::json::array()},
                            {"missing_baselines", missing}};
   if (q.llm) report["llm"] = {{"url", q.llm->url}, {"model", q.llm->model}, {"offline_fallbacks", llm_fallbacks}};

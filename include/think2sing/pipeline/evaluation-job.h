@@ -49,6 +49,7 @@ struct EvaluationRequest {
   std::uint64_t seed = 0;
   double guidance = GenerateOptions{}.guidance;  // classifier-free guidance of every generated row
   std::array<double, 4> region_guidance = GenerateOptions{}.region_guidance;  // per region (< 0: `guidance`)
+  bool jaw_follows_voice = GenerateOptions{}.jaw_follows_voice;  // every generated row
   bool gt_rows_only = false;
   int max_clips = 0;           // > 0: only the first N clips of the split (name order)   // only mean GT and the model with GT subtitles (plus baselines/oracle when asked)
   std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html

@@ -1,0 +1,65 @@
+// Issue 19's jaw lines on the a-cappella recordings of the development set (tests/data/real/,
+// real human singing, hand-checked voiced stretches and silent gaps): `animate` with the default
+// model, seed 0, the recording's lyrics when known. The jaw opening must follow the voice:
+// Pearson r of the opening with the voiced indicator >= 0.5, and the mean opening in voiced frames
+// >= 2x that in the gaps. scripts/dev-set-figures.py prints the same figures for every recording.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "think2sing/motion/motion-file.h"
+#include "test-support.h"
+
+namespace t2s {
+namespace {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+const fs::path kReal = fs::path(T2S_TEST_DATA) / "real";
+
+bool inside(double t, const json& stretches) {
+  for (const auto& s : stretches)
+    if (t >= s[0].get<double>() && t < s[1].get<double>()) return true;
+  return false;
+}
+
+class RealJaw : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RealJaw, TheJawOpensWhereTheVoiceSingsAndClosesInTheGaps) {
+  const std::string name = GetParam();
+  const json truth = json::parse(test::read_file(kReal / (name + ".json")));
+  ASSERT_EQ(truth["accompaniment"], "a-cappella");
+  const fs::path out = test::scratch_dir("real-jaw-" + name);
+  std::string args = "-q --threads 1 animate '" + (kReal / (name + ".flac")).string() + "' --seed 0 --no-video -o '" +
+                     out.string() + "'";
+  if (truth["lyrics_available"].get<bool>()) args += " --lyrics '" + (kReal / (name + ".txt")).string() + "'";
+  const auto r = test::run_think2sing(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const MotionSequence m = read_motion(out / "motion.npz");
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, voiced_sum = 0, gap_sum = 0, voiced_n = 0, gap_n = 0;
+  for (std::size_t k = 0; k < m.frames(); ++k) {
+    const double t = static_cast<double>(k) / m.fps, open = std::abs(m.jaw_pose[k * 3]);
+    const double v = inside(t, truth["voiced"]) ? 1.0 : 0.0;
+    n += 1, sx += open, sy += v, sxx += open * open, syy += v * v, sxy += open * v;
+    if (v > 0) voiced_sum += open, voiced_n += 1;
+    if (inside(t, truth["silence"])) gap_sum += open, gap_n += 1;
+  }
+  const double cov = sxy / n - sx / n * sy / n;
+  const double rr = cov / std::sqrt((sxx / n - sx / n * sx / n) * (syy / n - sy / n * sy / n));
+  ASSERT_GT(gap_n, 0);
+  ASSERT_GT(voiced_n, 0);
+  const double ratio = (voiced_sum / voiced_n) / std::max(gap_sum / gap_n, 1e-9);
+  std::printf("%s: jaw-voicing r %.2f, opening voiced / gaps %.2f\n", name.c_str(), rr, ratio);
+  EXPECT_GE(rr, 0.5) << name;
+  EXPECT_GE(ratio, 2.0) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(DevelopmentSet, RealJaw,
+                         ::testing::Values("nitsong070_004_ja_acappella", "nitsong070_007_ja_acappella",
+                                           "vocadito01_tl_acappella", "vocadito10_en_acappella",
+                                           "vocadito14_en_acappella"));
+
+}  // namespace
+}  // namespace t2s
