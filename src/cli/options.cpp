@@ -100,7 +100,7 @@ CLI::Option* add_region_guidance_option(CLI::App* app, std::string* value) {
 
 CLI::Option* add_free_jaw_option(CLI::App* app, bool* value) {
   return app->add_flag("--free-jaw", *value,
-                       "Leave the jaw as the generator made it (by default it closes where no voice sings and stays open through sung notes)")
+                       "Leave the jaw as the generator made it (by default it closes where the song is quiet and stays open through sung notes)")
       ->envname("THINK2SING_FREE_JAW");
 }
 

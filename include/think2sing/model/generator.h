@@ -48,7 +48,7 @@ struct GenerateOptions {
   int overlap = -1;       // frames shared by consecutive windows; -1 = window / 4
   int window_batch = 16;  // windows per denoiser pass (activations: O(window_batch) windows at a time)
   int workers = 0;        // threads sampling batches of windows side by side; 0 = parallel_workers()
-  // The jaw closes where no voice sings and stays open through sung notes (motion/jaw-voicing.h);
+  // The jaw closes in the song's quiet frames and stays open through sung notes (motion/jaw-voicing.h);
   // false leaves the jaw as Intensity2Motion made it (`--free-jaw`).
   bool jaw_follows_voice = true;
 };
