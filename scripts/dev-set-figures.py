@@ -3,7 +3,8 @@
 animated (`think2sing animate --no-video`, seed 0, its lyrics when known) and the jaw opening
 (motion.npz jaw_pose, first axis, radians) is compared with the hand-checked stretches of NAME.json:
 
-  band recordings:        jaw std inside the voiced stretches / std inside the instrumental ones (target >= 2)
+  band recordings:        jaw std inside the voiced stretches / std inside the instrumental ones (target >= 2),
+                          and the mean opening sung / instrumental (reported beside it, no target)
   a-cappella recordings:  Pearson r of the opening with the voiced indicator (>= 0.5), and the mean
                           opening in voiced frames / in the silent gaps (>= 2)
 
@@ -44,6 +45,8 @@ for meta_path in sorted(real.glob("*.json")):
         instrumental = inside(t, meta["instrumental"])
         ratio = jaw[voiced].std() / max(jaw[instrumental].std(), 1e-9)
         print(f"| {name} | band | jaw std sung / instrumental | {ratio:.2f} | >= 2 |")
+        opening = jaw[voiced].mean() / max(jaw[instrumental].mean(), 1e-9)
+        print(f"| {name} | band | jaw opening sung / instrumental (mean; not a target) | {opening:.2f} | - |")
     else:
         gaps = inside(t, meta["silence"])
         r = np.corrcoef(jaw, voiced.astype(np.float64))[0, 1]
