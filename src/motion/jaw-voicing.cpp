@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "think2sing/audio/acoustic-descriptors.h"
 #include "think2sing/audio/loudness.h"
 #include "think2sing/core/error.h"
 
@@ -32,13 +33,11 @@ void smooth(std::vector<float>& x, double fps, const JawVoicingConfig& config) {
 JawVoicing jaw_voicing(const FrameFeatures& f, const JawVoicingConfig& config) {
   const std::size_t T = f.frames();
   JawVoicing out{std::vector<float>(T, 0.0f), std::vector<float>(T, 0.0f)};
-  std::vector<float> levels;
+  std::vector<double> levels;
   for (std::size_t k = 0; k < T; ++k)
     if (f.loudness_dbfs[k] > kSilenceDbfs + 30.0) levels.push_back(f.loudness_dbfs[k]);
   if (levels.empty()) return out;  // digital silence throughout: nobody sings
-  auto at = levels.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(levels.size() - 1));
-  std::nth_element(levels.begin(), at, levels.end());
-  const double gate = *at - config.below_peak_db;
+  const double gate = percentile(std::move(levels), 0.95) - config.below_peak_db;
   for (std::size_t k = 0; k < T; ++k) {
     if (f.loudness_dbfs[k] < gate) continue;
     out.loud[k] = 1.0f;
