@@ -9,6 +9,7 @@
 
 #include "event-detectors.h"
 #include "think2sing/annotate/face-signals.h"
+#include "think2sing/annotate/subtitle-validator.h"
 #include "think2sing/core/parallel.h"
 #include "think2sing/motion/rotation.h"
 
@@ -138,6 +139,13 @@ Annotation annotate_motion(const HeadModel& head, const MotionSequence& motion, 
   }
   add(std::move(smiles));
   add(detect_expression_events(mouth_v, signals.au[static_cast<int>(ActionUnit::kAU15)], Region::kMouth, MotionKind::kFrown, o));
+  // A rise and fall within a few frames (a lip twitch) gives an interval shorter than a subtitle
+  // may be (subtitle-validator.h): too brief to be an expression, and not a valid subtitle.
+  const ValidationRules rules;
+  std::erase_if(events, [&](const FrameEvent& e) {
+    const double seconds = std::min(motion.duration(), (e.end + 1) / fps) - e.begin / fps;
+    return seconds + 1e-9 < rules.min_duration(e.meaning.region);
+  });
   add(detect_eye_events(signals, fps, o));
   add(detect_neck_events(head_rotation_degrees(motion), fps, o));
   events = resolve_overlaps(std::move(events));

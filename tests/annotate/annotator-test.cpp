@@ -144,6 +144,26 @@ TEST_F(PlantedMotion, SmileWhileSingingVersusClosedLips) {
   EXPECT_NEAR(mouth[1]->subtitle.end, 7.0, 0.15);
 }
 
+// A lip twitch (a smile up and down within a tenth of a second) while singing, then a held smile: the twitch is
+// too brief for a subtitle (the validator's 0.2 s for the mouth), so it is no event, and what the
+// annotator writes passes its own validator.
+TEST_F(PlantedMotion, ATwitchTooBriefForASubtitleIsNoEvent) {
+  auto m = blank(6.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    const double s = t / kFps;
+    const float w = 0.9f * envelope(s, 1.0, 1.1, 0.1) + 0.8f * envelope(s, 3.0, 4.5, 0.3);
+    expr(m, t, smile_l) = w;
+    expr(m, t, smile_r) = w;
+    m.jaw_pose[3 * t] = 0.12f + 0.08f * static_cast<float>(std::sin(2 * M_PI * 3.0 * s));  // singing throughout
+  }
+  const auto a = annotate_motion(*head, m, {});
+  ASSERT_EQ(count(a, Region::kMouth), 1) << annotation_to_json(a);
+  EXPECT_NEAR(find(a, Region::kMouth)->subtitle.start, 3.0, 0.15) << annotation_to_json(a);
+  ValidationRules rules;
+  rules.duration = m.duration();
+  EXPECT_TRUE(validate_subtitles(a.subtitles(), rules).empty()) << annotation_to_json(a);
+}
+
 TEST_F(PlantedMotion, CommandOutputPassesValidatorAndFfmpeg) {
   auto dir = test::scratch_dir("annotate-cli");
   auto m = blank(10.0);
