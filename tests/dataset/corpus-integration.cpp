@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "think2sing/annotate/annotator.h"
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
@@ -177,6 +178,37 @@ TEST_F(Corpus, LyricEmotionDrivesTheFaceAndHeadFollowsTheBeat) {
   EXPECT_GT(ba / clips, ba_shuffled / clips) << "GT BA " << ba / clips << " vs shifted control " << ba_shuffled / clips;
   std::printf("[ metrics  ] mouthSmile joyful %.3f sad %.3f; BA GT %.4f vs shifted %.4f over %d clips\n", joy / joy_n, sad / sad_n,
               ba / clips, ba_shuffled / clips, clips);
+}
+
+// Issue 18 (intensity words): the annotator's "slightly" and "strongly" must mean different heights
+// in the corpus a model learns from, or the model draws both alike. Over the corpus' annotated
+// smiles while singing, frowns and brow raises, the mean peak of the strong events is at least 0.3
+// above that of the slight ones (on `synth --songs 8 --seed 5` it was 0.22, 0.12 and 0.22 while a
+// height was emotion x expressiveness, a continuous range the annotator's threshold fell inside).
+TEST_F(Corpus, StrongAndSlightExpressionsDifferInHeight) {
+  auto head = load_head_model("t2s-head-v1");
+  std::map<std::string, std::pair<double, int>> peak;  // "kind:intensity" -> (sum, count)
+  for (const auto& entry : fs::directory_iterator(root / "corpus")) {
+    if (!fs::exists(entry.path() / "motion.npz")) continue;
+    const Annotation a = annotate_motion(*head, read_motion(entry.path() / "motion.npz"), {});
+    for (const auto& e : a.events) {
+      if (e.meaning.kinds.empty() || e.meaning.intensity == MotionIntensity::kNone) continue;
+      const std::string key = std::string(motion_kind_name(e.meaning.kinds.front())) + ":" +
+                              (e.meaning.intensity == MotionIntensity::kStrongly ? "strongly" : "slightly");
+      peak[key].first += e.measurements.at("au_peak");
+      ++peak[key].second;
+    }
+  }
+  for (const char* kind : {"smile_singing", "frown", "brow_raise"}) {
+    const auto& strong = peak[std::string(kind) + ":strongly"];
+    const auto& slight = peak[std::string(kind) + ":slightly"];
+    ASSERT_GE(strong.second, 5) << kind;
+    ASSERT_GE(slight.second, 5) << kind;
+    const double s = strong.first / strong.second, w = slight.first / slight.second;
+    std::printf("[ metrics  ] %s: mean peak strongly %.3f (%d events), slightly %.3f (%d)\n", kind, s, strong.second, w,
+                slight.second);
+    EXPECT_GE(s - w, 0.3) << kind << ": strongly " << s << ", slightly " << w;
+  }
 }
 
 TEST_F(Corpus, RebuildSkipsFinishedClipsAndShardsMerge) {
