@@ -108,23 +108,27 @@ def run(args):
     subprocess.run([binary, "-q", "--threads", "1"] + [str(a) for a in args], check=True)
 
 
+def recording(name, extra):
+    """Analyses and animates (free jaw) one development-set recording; its features and jaw, frame-aligned."""
+    tag = "sep" if extra else "mix"
+    audio, lyrics = real / f"{name}.flac", real / f"{name}.txt"
+    lyric_args = ["--lyrics", lyrics] if lyrics.exists() and lyrics.read_text().strip() else []
+    run(["analyze", audio, *lyric_args, *extra, "-o", work / f"{name}.{tag}.analysis"])
+    run(["animate", audio, *lyric_args, *extra, "--seed", "0", "--no-video", "--free-jaw", "-o", work / f"{name}.{tag}.free"])
+    f = read_features(work / f"{name}.{tag}.analysis" / "features.t2sf")
+    jaw = np.load(work / f"{name}.{tag}.free" / "motion.npz")["jaw_pose"][:, 0].astype(np.float64)
+    n = min(len(jaw), len(f["f0"]))
+    return {k: (v[:n] if isinstance(v, np.ndarray) else v) for k, v in f.items()}, jaw[:n], np.arange(n) / f["fps"]
+
+
+FRONT_ENDS = (("mix", []), ("--separate-vocals", ["--separate-vocals"]))
 names = ["loudness", "voicing", "pitch_moving", "mel_flux"]
 print("| recording | front end | " + " | ".join(f"AUC {n}" for n in names) +
       " | std ratio, jaw stage | std ratio, stage + gate |\n|" + " --- |" * (len(names) + 4))
 for meta_path in sorted(real.glob("*_band.json")):
     name, meta = meta_path.stem, json.loads(meta_path.read_text())
-    for front, extra in (("mix", []), ("--separate-vocals", ["--separate-vocals"])):
-        tag = "sep" if extra else "mix"
-        audio = real / f"{name}.flac"
-        lyrics = real / f"{name}.txt"
-        lyric_args = ["--lyrics", lyrics] if lyrics.exists() and lyrics.read_text().strip() else []
-        run(["analyze", audio, *lyric_args, *extra, "-o", work / f"{name}.{tag}.analysis"])
-        run(["animate", audio, *lyric_args, *extra, "--seed", "0", "--no-video", "--free-jaw", "-o", work / f"{name}.{tag}.free"])
-        f = read_features(work / f"{name}.{tag}.analysis" / "features.t2sf")
-        jaw = np.load(work / f"{name}.{tag}.free" / "motion.npz")["jaw_pose"][:, 0].astype(np.float64)
-        n = min(len(jaw), len(f["f0"]))
-        jaw, f = jaw[:n], {k: (v[:n] if isinstance(v, np.ndarray) else v) for k, v in f.items()}
-        t = np.arange(n) / f["fps"]
+    for front, extra in FRONT_ENDS:
+        f, jaw, t = recording(name, extra)
         sung, instrumental = inside(t, meta["voiced"]), inside(t, meta["instrumental"])
         c = cues(f)
 
@@ -139,17 +143,8 @@ print("\n| a-cappella recording | front end | jaw-voicing r, stage | stage + gat
       "\n| --- | --- | --- | --- | --- | --- |")
 for meta_path in sorted(real.glob("*_acappella.json")):
     name, meta = meta_path.stem, json.loads(meta_path.read_text())
-    for front, extra in (("mix", []), ("--separate-vocals", ["--separate-vocals"])):
-        tag = "sep" if extra else "mix"
-        audio, lyrics = real / f"{name}.flac", real / f"{name}.txt"
-        lyric_args = ["--lyrics", lyrics] if lyrics.exists() and lyrics.read_text().strip() else []
-        run(["analyze", audio, *lyric_args, *extra, "-o", work / f"{name}.{tag}.analysis"])
-        run(["animate", audio, *lyric_args, *extra, "--seed", "0", "--no-video", "--free-jaw", "-o", work / f"{name}.{tag}.free"])
-        f = read_features(work / f"{name}.{tag}.analysis" / "features.t2sf")
-        jaw = np.load(work / f"{name}.{tag}.free" / "motion.npz")["jaw_pose"][:, 0].astype(np.float64)
-        n = min(len(jaw), len(f["f0"]))
-        jaw, f = jaw[:n], {k: (v[:n] if isinstance(v, np.ndarray) else v) for k, v in f.items()}
-        t = np.arange(n) / f["fps"]
+    for front, extra in FRONT_ENDS:
+        f, jaw, t = recording(name, extra)
         voiced, gaps = inside(t, meta["voiced"]), inside(t, meta["silence"])
         rs, ratios = [], []
         for g in (None, gate(f)):
