@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Heights of a line's smile or frown (blendshape weight), by the intensity drawn for it: the
+// Heights of a smile, frown or brow movement (blendshape weight), by the intensity drawn for it: the
 // annotator calls a rise above 0.25 an event and above 0.5 "strongly" (annotate/annotator.h), so
 // slight ones rise 0.28-0.38 and strong ones 0.72-0.95, clear of both thresholds (singing adds to
 // the measured AU: a slight frown peaks near 0.5).
@@ -246,7 +246,11 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     // intensity, not from a continuous scale of emotion x expressiveness: a continuous height
     // straddled the annotator's "strongly" threshold, so the corpus' "smile slightly" events
     // peaked at 0.59 and its "strongly" ones at 0.81, and a model trained on it drew both alike.
-    // Emotion and expressiveness set how often a line's expression is strong.
+    // Its intensity is drawn first (strong with a probability set by the emotion, or below by the
+    // leap, scaled by the singer's expressiveness), then its height in that intensity's range.
+    auto drawn_height = [&](double strong_share) {
+      return u(rng) < std::clamp(strong_share * ex, 0.0, 0.9) ? kStrongExpression.draw(u(rng)) : kSlightExpression.draw(u(rng));
+    };
     double smile = 0.0, frown = 0.0, strong_share = 0.0;
     switch (e) {
       case Emotion::kJoyful: smile = 1.0, strong_share = 0.7; break;
@@ -256,22 +260,18 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       case Emotion::kAngry: frown = 1.0, strong_share = 0.35; break;
       case Emotion::kNeutral: break;
     }
-    const bool strong = u(rng) < std::clamp(strong_share * ex, 0.0, 0.9);
-    const double height = strong ? kStrongExpression.draw(u(rng)) : kSlightExpression.draw(u(rng));
+    const double height = drawn_height(strong_share);
     // A neutral line keeps the singer's resting smile (or none): below the annotator's threshold.
     smile = e == Emotion::kNeutral ? std::max(0.0, singer.smile_bias) : smile * height;
     frown *= height;
     hold_pair("mouthSmile", ls - 0.3, le + 0.3, smile, 0.4);
     hold_pair("cheekSquint", ls - 0.3, le + 0.3, 0.3 * smile, 0.4);
     hold_pair("mouthFrown", ls - 0.2, le + 0.3, frown, 0.4);
-    // The brows the same way: a height by the intensity drawn, how often strong by emotion.
-    auto brow_height = [&](double strong_share) {
-      return u(rng) < std::clamp(strong_share * ex, 0.0, 0.9) ? kStrongExpression.draw(u(rng)) : kSlightExpression.draw(u(rng));
-    };
+    // The brows the same way.
     if (e == Emotion::kSad) {
-      hold("browInnerUp", ls, le, brow_height(0.5), 0.4);
+      hold("browInnerUp", ls, le, drawn_height(0.5), 0.4);
     } else if (e == Emotion::kAngry) {
-      hold_pair("browDown", ls, le, brow_height(0.7), 0.35);
+      hold_pair("browDown", ls, le, drawn_height(0.7), 0.35);
       hold_pair("noseSneer", ls, le, 0.3 * vary, 0.35);
     } else if (e == Emotion::kTender) {
       hold("browInnerUp", ls, le, kSlightExpression.draw(u(rng)), 0.4);
@@ -283,7 +283,7 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       const double dur = note.end - note.start, l = mean_loud(note.start, note.end);
       // Brows up on upward leaps; stronger for bigger leaps and emphatic lines.
       if (prev_midi >= 0 && note.midi - prev_midi >= 4 && e != Emotion::kAngry) {
-        const double amp = brow_height(std::min(0.8, 0.15 + 0.1 * (note.midi - prev_midi - 4)) * emph);
+        const double amp = drawn_height(std::min(0.8, 0.15 + 0.1 * (note.midi - prev_midi - 4)) * emph);
         hold("browInnerUp", note.start - 0.1, std::max(note.end, note.start + 0.4), amp, 0.15);
         hold_pair("browOuterUp", note.start - 0.1, std::max(note.end, note.start + 0.4), amp * 0.8, 0.15);
       }
@@ -296,7 +296,7 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       }
       if (climax) {
         hold_pair("eyeWide", note.start - 0.05, note.end, 0.75 * ex, 0.12);
-        hold("browInnerUp", note.start - 0.05, note.end, brow_height(0.4 * emph), 0.15);
+        hold("browInnerUp", note.start - 0.05, note.end, drawn_height(0.4 * emph), 0.15);
         if ((e == Emotion::kJoyful || e == Emotion::kHopeful) && dur >= 0.6) hold_head(pitch, note.start, note.end, -12.0 * ex, 0.3);
       } else if (dur >= 0.8 && l < 0.6) {
         // Soft sustained note: close the eyes on tender, sad or calm lines, else squint on some of
