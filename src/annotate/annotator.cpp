@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -82,18 +83,22 @@ FrameMeasures measure_frames(const HeadModel& head, const MotionSequence& m, con
   return out;
 }
 
+// A frame event's interval in seconds, as its subtitle gets it: [begin, end + 1) frames, within the clip.
+std::pair<double, double> event_seconds(const annotate_detail::FrameEvent& e, const MotionSequence& motion) {
+  const double fps = motion.fps;
+  return {e.begin / fps, std::min(motion.duration(), (e.end + 1) / fps)};
+}
+
 // Frame events -> timed, described subtitles sorted by start.
 std::vector<AnnotatedEvent> to_annotated(std::vector<annotate_detail::FrameEvent> events, const MotionSequence& motion,
                                          const AnnotationOptions& o) {
-  const double fps = motion.fps;
   std::vector<AnnotatedEvent> out;
   std::uint64_t index = 0;
   for (auto& e : events) {
     AnnotatedEvent a;
     a.meaning = e.meaning;
     a.subtitle.region = e.meaning.region;
-    a.subtitle.start = e.begin / fps;
-    a.subtitle.end = std::min(motion.duration(), (e.end + 1) / fps);
+    std::tie(a.subtitle.start, a.subtitle.end) = event_seconds(e, motion);
     a.subtitle.description = describe(e.meaning, o.seed * 1000003ull + index++, o.canonical);
     a.measurements = std::move(e.measurements);
     out.push_back(std::move(a));
@@ -143,8 +148,8 @@ Annotation annotate_motion(const HeadModel& head, const MotionSequence& motion, 
   // may be (subtitle-validator.h): too brief to be an expression, and not a valid subtitle.
   const ValidationRules rules;
   std::erase_if(events, [&](const FrameEvent& e) {
-    const double seconds = std::min(motion.duration(), (e.end + 1) / fps) - e.begin / fps;
-    return seconds + 1e-9 < rules.min_duration(e.meaning.region);
+    const auto [start, end] = event_seconds(e, motion);
+    return end - start + 1e-9 < rules.min_duration(e.meaning.region);
   });
   add(detect_eye_events(signals, fps, o));
   add(detect_neck_events(head_rotation_degrees(motion), fps, o));
