@@ -11,7 +11,7 @@ set -euo pipefail
 bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
 work="${2:-model-work}"
 songs="${SONGS:-330}"
-steps="${STEPS:-2000}"
+steps="${STEPS:-1000}"  # the shipped model (docs/MODEL.md); more steps resume from its checkpoint
 batch="${BATCH:-32}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 models="$root/models"
@@ -24,7 +24,8 @@ if [ ! -f "$work/corpus/corpus.done" ]; then
   touch "$work/corpus/corpus.done"
 fi
 "$bin" dataset build "$work/corpus" -o "$work/data" --features-from mix
-"$bin" index build "$work/data"
+# the index is kept once built (delete it, or the work folder, after changing the corpus)
+[ -f "$work/data/agra.sqlite" ] || "$bin" index build "$work/data"
 resume=()
 [ -f "$work/run/checkpoint.t2s" ] && resume=(--resume)
 "$bin" --threads 1 train "$work/data" -o "$work/run" --preset small --variant full \

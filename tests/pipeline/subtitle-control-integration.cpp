@@ -78,10 +78,7 @@ double difference(const char* a, const char* b, std::initializer_list<const char
 TEST(SubtitleControl, EachEditMovesItsRegionTheWayItAsks) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   EXPECT_GE(difference("mouth: smile strongly", "mouth: frown strongly", {"mouthSmileLeft", "mouthSmileRight"}), 0.30);
-  // The issue asks 0.20; the shipped model gives 0.196 at the default mouth guidance 1.5 (0.27 with
-  // --region-guidance mouth=2, which costs the round trip below its 0.8): not met yet, guarded here
-  // against getting worse.
-  EXPECT_GE(difference("mouth: smile strongly", "mouth: smile slightly", {"mouthSmileLeft", "mouthSmileRight"}), 0.15);
+  EXPECT_GE(difference("mouth: smile strongly", "mouth: smile slightly", {"mouthSmileLeft", "mouthSmileRight"}), 0.20);
   EXPECT_GE(difference("eyebrows: raise strongly", "eyebrows: lower strongly", {"browInnerUp"}), 0.30);
   EXPECT_GE(difference("eyes: The eyes close.", "eyes: The eyes widen.", {"eyeBlinkLeft", "eyeBlinkRight"}), 0.50);
   EXPECT_GE(difference("neck: The head turns left", "neck: The head turns right", {}, /*yaw*/ 1), 10.0);

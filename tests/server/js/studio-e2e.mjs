@@ -3,7 +3,7 @@
 // for the job (download links), play; an invalid edit shows the validator's message; drag an edge
 // to retime, add and delete a block; then edit one mouth block to `smile strongly`, regenerate and
 // check through the page (window.t2s, see web/src/main.js) that the mouthSmile morph weight
-// inside the edited interval rose.
+// inside the edited interval rose by at least 0.3 (issue 18).
 //   node studio-e2e.mjs URL SONG LYRICS OUTDIR
 // Writes OUTDIR/NN-step.png screenshots and OUTDIR/result.json; exit 0 = every check passed.
 import { createRequire } from 'node:module';
@@ -191,7 +191,8 @@ try {
   result.mouth_smile_before = before;
   result.mouth_smile_after = after;
   console.log(`studio-e2e: mean mouthSmile over ${pick.start}-${pick.end} s: ${before.toFixed(3)} -> ${after.toFixed(3)}`);
-  check(after > before + 0.01, `mouthSmile rose inside the edited interval (${before} -> ${after})`);
+  // issue 18: a smile edit raises the block's mean mouthSmile by at least 0.3
+  check(after >= before + 0.3, `mouthSmile rose by at least 0.3 inside the edited interval (${before} -> ${after})`);
   result.page_errors = errors;
   check(errors.length === 0, `no page errors (${errors})`);
 } catch (e) {
