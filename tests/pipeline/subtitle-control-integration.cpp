@@ -153,10 +153,9 @@ std::string srt_of(const std::string& table) {
   return out;
 }
 
-// One sample says little (seed 0 of the shipped model: 0.75, seeds 0-4: 0.63-0.75), so three seeds'
-// mean is asserted. Issue 18 asks for >= 0.8; the shipped model reaches 0.70 over five seeds (mouth
-// intensities are the weak part: "frown slightly" drawn as "downturn significantly"), so the bar
-// here guards what it does today and the issue stays open.
+// One sample says little (the shipped model, seeds 0 / 1 / 2: 0.705 / 0.659 / 0.623), so three seeds'
+// mean is asserted. Issue 18 asks for >= 0.8; the shipped model's mean is 0.662 (the mouth and the
+// brows find 2-3 of their 6 events), so the bar here guards what it does today and the issue stays open.
 TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   const fs::path dir = test::scratch_dir("subtitle-round-trip");
