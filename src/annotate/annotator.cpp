@@ -33,6 +33,7 @@ std::vector<float> head_rotation_degrees(const MotionSequence& m) {
 // global and neck pose zeroed, evaluated in parallel chunks so memory stays at a few frames.
 struct FrameMeasures {
   std::vector<float> landmarks;
+  std::vector<float> jaw_reference;  // neutral expression, the frame's jaw (face-signals.h)
   std::vector<float> brow_velocity;
   std::vector<float> mouth_velocity;
 };
@@ -43,6 +44,7 @@ FrameMeasures measure_frames(const HeadModel& head, const MotionSequence& m, con
   const auto& mouth = head.region(HeadRegion::kMouth);
   FrameMeasures out;
   out.landmarks.resize(n * kNumLandmarks * 3);
+  out.jaw_reference.resize(n * kNumLandmarks * 3);
   std::vector<float> brow_pos(n * brows.size() * 3), mouth_pos(n * mouth.size() * 3);
   const int workers = std::min(resolve_worker_count(0), 8);
   std::vector<std::vector<float>> verts(static_cast<std::size_t>(workers), std::vector<float>(head.num_vertices() * 3));
@@ -58,6 +60,8 @@ FrameMeasures measure_frames(const HeadModel& head, const MotionSequence& m, con
       head.landmarks68(v, &out.landmarks[t * kNumLandmarks * 3]);
       for (std::size_t k = 0; k < brows.size(); ++k) std::copy_n(&v[3 * brows[k]], 3, &brow_pos[(t * brows.size() + k) * 3]);
       for (std::size_t k = 0; k < mouth.size(); ++k) std::copy_n(&v[3 * mouth[k]], 3, &mouth_pos[(t * mouth.size() + k) * 3]);
+      head.vertices(pose, nullptr, 0, nullptr, 0, v);  // the same jaw, no expression: the AUs' reference
+      head.landmarks68(v, &out.jaw_reference[t * kNumLandmarks * 3]);
     }
     const std::size_t d = done.fetch_add(end - c) + (end - c);
     if (worker == 0) progress(static_cast<std::int64_t>(d), static_cast<std::int64_t>(n), "evaluating head");
@@ -125,7 +129,7 @@ Annotation annotate_motion(const HeadModel& head, const MotionSequence& motion, 
   if (n < 2) return result;
 
   auto frames = measure_frames(head, motion, progress);
-  auto signals = measure_face_signals(head, frames.landmarks, n);
+  auto signals = measure_face_signals(head, frames.landmarks, frames.jaw_reference, n);
   auto brow_v = smooth(frames.brow_velocity, o.velocity_sigma_frames);
   auto mouth_v = smooth(frames.mouth_velocity, o.velocity_sigma_frames);
 

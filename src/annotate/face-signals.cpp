@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "think2sing/core/error.h"
+
 namespace t2s {
 namespace {
 
@@ -83,7 +85,10 @@ float eyelid_gap(const float* lm) {
 
 float inner_lip_gap(const float* lm) { return dist(pt(lm, 62), pt(lm, 66)); }
 
-FaceSignals measure_face_signals(const HeadModel& head, const std::vector<float>& lm, std::size_t frames) {
+FaceSignals measure_face_signals(const HeadModel& head, const std::vector<float>& lm, const std::vector<float>& jaw_reference,
+                                 std::size_t frames) {
+  if (lm.size() != frames * kNumLandmarks * 3 || jaw_reference.size() != lm.size())
+    throw InternalError("measure_face_signals: landmark arrays are not [T, 68, 3]");
   FaceSignals s;
   s.frames = frames;
   std::vector<float> neutral(kNumLandmarks * 3);
@@ -93,20 +98,15 @@ FaceSignals measure_face_signals(const HeadModel& head, const std::vector<float>
   for (auto& a : s.au) a.resize(frames);
   s.eye_gap_mm.resize(frames);
   s.lip_gap_mm.resize(frames);
-  std::array<float, 4> clip_max{};
   for (std::size_t t = 0; t < frames; ++t) {
     const float* frame = &lm[t * kNumLandmarks * 3];
-    auto au = raw_action_units(frame, neutral.data());
-    for (std::size_t a = 0; a < 4; ++a) {
-      s.au[a][t] = au[a];
-      clip_max[a] = std::max(clip_max[a], au[a]);
-    }
+    auto au = raw_action_units(frame, &jaw_reference[t * kNumLandmarks * 3]);
+    for (std::size_t a = 0; a < 4; ++a) s.au[a][t] = au[a];
     s.eye_gap_mm[t] = eyelid_gap(frame) * 1000.0f;
     s.lip_gap_mm[t] = (inner_lip_gap(frame) - neutral_lip) * 1000.0f;
   }
-  auto ref = reference_scales(head);
+  s.au_scale = reference_scales(head);
   for (std::size_t a = 0; a < 4; ++a) {
-    s.au_scale[a] = std::max(ref[a], clip_max[a]);
     for (auto& v : s.au[a]) v /= s.au_scale[a];
   }
   return s;

@@ -58,6 +58,7 @@ nlohmann::json clip_record_json(const ClipRecord& r) {
   }
   for (std::size_t k = 0; k < kDisplacementRegions.size(); ++k) j["displacement_mm"][kDisplacementRegions[k]] = r.displacement_mm[k];
   j["skipped"] = r.skipped;
+  j["annotator_version"] = r.annotator_version;
   return j;
 }
 
@@ -105,6 +106,7 @@ ClipRecord clip_record_from_json(const nlohmann::json& j, const std::string& sou
     }
     for (std::size_t k = 0; k < kDisplacementRegions.size(); ++k) r.displacement_mm[k] = j.at("displacement_mm").at(kDisplacementRegions[k]).get<double>();
     r.skipped = j.at("skipped").get<std::vector<std::string>>();
+    r.annotator_version = j.contains("annotator_version") ? integer_at<int>(j, "annotator_version", source) : 1;
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, std::string("malformed clip record: ") + e.what());

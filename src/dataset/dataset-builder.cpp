@@ -169,6 +169,7 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
                         "', which is not built in; pass --head flame:PATH to a FLAME .npz to annotate them");
   }
   r.subtitles = annotation.subtitles();
+  r.annotator_version = kAnnotatorVersion;
   write_file_atomic(out / "subtitles.srt", write_motion_subtitles(r.subtitles));
   fs::copy_file(clip / "motion.npz", out / "motion.npz", fs::copy_options::overwrite_existing);
   write_file_atomic(out / "record.json", clip_record_json(r).dump(1) + "\n");
@@ -207,7 +208,8 @@ DatasetBuildSummary build_dataset(const DatasetBuildOptions& o, const Progress& 
     const auto& clip = mine[i];
     const auto name = clip.filename().string();
     const fs::path final_dir = o.output / "clips" / name;
-    bool skip = fs::exists(final_dir / "record.json");
+    // a finished clip is kept unless another generation of the annotation rules made its subtitles
+    bool skip = fs::exists(final_dir / "record.json") && read_clip_record(final_dir / "record.json").annotator_version == kAnnotatorVersion;
     if (!skip) {
       const fs::path tmp = o.output / "clips" / ("." + name + ".tmp");
       try {

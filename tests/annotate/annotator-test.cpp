@@ -144,6 +144,31 @@ TEST_F(PlantedMotion, SmileWhileSingingVersusClosedLips) {
   EXPECT_NEAR(mouth[1]->subtitle.end, 7.0, 0.15);
 }
 
+// The jaw's own geometry is no expression: singing alone (a jaw opening 0-0.3 rad at 3 Hz, wider than
+// the corpus sings) gives no mouth event, and a smile held while singing reads the weight drawn (0.8:
+// strongly, 0.35: slightly), not that weight plus whatever the syllable under its peak opens. Measured
+// against the neutral face, a 0.2 rad opening alone read as a fifth of a full smile.
+TEST_F(PlantedMotion, SingingIsNoSmileAndASmileWhileSingingKeepsItsIntensity) {
+  auto m = blank(12.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    const double s = t / kFps;
+    const float w = 0.8f * envelope(s, 5.0, 7.0, 0.3) + 0.35f * envelope(s, 9.0, 11.0, 0.3);
+    expr(m, t, smile_l) = w;
+    expr(m, t, smile_r) = w;
+    m.jaw_pose[3 * t] = 0.15f - 0.15f * static_cast<float>(std::cos(2 * M_PI * 3.0 * s));  // singing throughout
+  }
+  const auto a = annotate_motion(*head, m, {});
+  std::vector<const AnnotatedEvent*> mouth;
+  for (const auto& e : a.events)
+    if (e.subtitle.region == Region::kMouth) mouth.push_back(&e);
+  ASSERT_EQ(mouth.size(), 2u) << annotation_to_json(a);
+  EXPECT_NEAR(mouth[0]->subtitle.start, 5.0, 0.2) << annotation_to_json(a);
+  EXPECT_EQ(mouth[0]->meaning.intensity, MotionIntensity::kStrongly) << annotation_to_json(a);
+  EXPECT_NEAR(mouth[1]->subtitle.start, 9.0, 0.2) << annotation_to_json(a);
+  EXPECT_EQ(mouth[1]->meaning.intensity, MotionIntensity::kSlightly) << annotation_to_json(a);
+  for (const auto* e : mouth) EXPECT_EQ(e->meaning.kinds, std::vector<MotionKind>{MotionKind::kSmileSinging});
+}
+
 // A lip twitch (a smile up and down within a tenth of a second) while singing, then a held smile: the twitch is
 // too brief for a subtitle (the validator's 0.2 s for the mouth), so it is no event, and what the
 // annotator writes passes its own validator.

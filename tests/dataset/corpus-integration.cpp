@@ -215,6 +215,18 @@ TEST_F(Corpus, RebuildSkipsFinishedClipsAndShardsMerge) {
   auto r = test::run_think2sing("dataset build " + (root / "corpus").string() + " -o " + (root / "data").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("0 clips processed, 12 already done"), std::string::npos) << r.output;
+  // a clip whose subtitles another generation of the annotation rules made is made again
+  const std::vector<std::string> clips = dataset_clips(root / "data", "all");
+  ASSERT_FALSE(clips.empty());
+  const fs::path record = root / "data" / "clips" / clips.front() / "record.json";
+  EXPECT_EQ(read_clip_record(record).annotator_version, kAnnotatorVersion);
+  auto old_rules = nlohmann::json::parse(test::read_file(record));
+  old_rules.erase("annotator_version");  // as a record from before the field: version 1
+  test::write_file(record, old_rules.dump(1));
+  r = test::run_think2sing("dataset build " + (root / "corpus").string() + " -o " + (root / "data").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 clips processed, 11 already done"), std::string::npos) << r.output;
+  EXPECT_EQ(read_clip_record(record).annotator_version, kAnnotatorVersion);
   for (int i = 0; i < 2; ++i) {
     r = test::run_think2sing("-q dataset build " + (root / "corpus").string() + " --shard " + std::to_string(i) + "/2 -o " +
                              (root / ("shard" + std::to_string(i))).string());

@@ -25,6 +25,11 @@
 
 namespace t2s {
 
+// The annotation rules' generation, kept in each dataset clip's record.json so that `dataset build`
+// re-annotates clips made by another one. 2 (2026-12-22): AUs against the frame's jaw with a neutral
+// expression and a fixed normaliser (annotate/face-signals.h); 1: against the neutral face, per-clip cap.
+inline constexpr int kAnnotatorVersion = 2;
+
 struct AnnotationOptions {
   std::uint64_t seed = 0;          // synonym choice
   bool canonical = false;          // one fixed synonym per meaning

@@ -2,16 +2,20 @@
 // The per-frame signals the annotator measures on a head, computed geometrically from landmarks
 // relative to the neutral face (we have no video, so Action Units are measured on the mesh).
 //
-// With dL = landmark - neutral landmark (metres, global and neck pose zeroed; y up, x to the
+// With dL = landmark - reference landmark (metres, global and neck pose zeroed; y up, x to the
 // singer's left, z forward), and the lip mid-height m = (y51 + y57) / 2:
 //   AU1  inner brow raiser   = max(0, mean dy of inner brow points 20, 21, 22, 23)
 //   AU4  brow lowerer        = max(0, -mean dy of brow points 17..26) + max(0, -d(|x22 - x21|)) / 2
 //   AU12 lip corner puller   = max(0, mean d(y_corner - m)) + max(0, d(|x54 - x48|)) / 4
 //   AU15 lip corner depressor= max(0, -mean d(y_corner - m))
-// Each AU is normalised per clip: AU / max(reference, clip maximum of AU), so a clip's strongest
-// motion is at most 1 and small motions are not blown up. The reference is the AU the head shows at
-// the matching ARKit shape of weight 1 (browInnerUp; browDown L+R; mouthSmile L+R; mouthFrown L+R)
-// for heads with ARKit names, else 8, 6, 6 and 5 mm.
+// The reference of frame t is the head with a neutral expression and frame t's jaw pose, so the
+// jaw's own geometry does not count as an expression: opening the jaw lifts the lip corners against
+// the lips' mid-height (on t2s-head-v1 a 0.2 rad opening alone reads as AU12 0.2 of a full smile and
+// takes 0.2 off a frown), which made singing read as smiling and a smile's measured height depend on
+// the syllable under it.
+// Each AU is normalised by a fixed reference, the same for every clip: the AU the head shows at the
+// matching ARKit shape of weight 1 (browInnerUp; browDown L+R; mouthSmile L+R; mouthFrown L+R) for
+// heads with ARKit names, else 8, 6, 6 and 5 mm. 1 is a full-weight shape; values can pass it.
 // Eyelid gap: mean of |37-41|, |38-40| (right eye) and |43-47|, |44-46| (left eye), mm.
 // Lip gap: |62-66| (inner lips) minus its neutral value, mm.
 #include <array>
@@ -38,7 +42,9 @@ std::array<float, 4> raw_action_units(const float* landmarks, const float* neutr
 float eyelid_gap(const float* landmarks);  // metres
 float inner_lip_gap(const float* landmarks);  // metres
 
-// Signals for a landmark sequence [T*68*3] of `head` (global/neck zeroed).
-FaceSignals measure_face_signals(const HeadModel& head, const std::vector<float>& landmarks, std::size_t frames);
+// Signals for a landmark sequence [T*68*3] of `head` (global/neck zeroed); `jaw_reference` [T*68*3]:
+// the same frames' landmarks with a neutral expression and the frame's jaw pose.
+FaceSignals measure_face_signals(const HeadModel& head, const std::vector<float>& landmarks,
+                                 const std::vector<float>& jaw_reference, std::size_t frames);
 
 }  // namespace t2s

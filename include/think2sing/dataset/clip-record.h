@@ -48,6 +48,7 @@ struct ClipRecord {
   std::vector<MotionSubtitle> subtitles;
   std::array<double, 4> displacement_mm{};
   std::vector<std::string> skipped;  // steps that could not run, with the reason
+  int annotator_version = 1;  // the rules its subtitles were made with (kAnnotatorVersion; absent = 1)
 };
 
 nlohmann::json clip_record_json(const ClipRecord& record);
