@@ -27,7 +27,7 @@ struct Setup {
       w.push_back({Region::kMouth, 0, 90, -10, 90, "smile with parted lips strongly"});
       w.push_back({Region::kNeck, 30, 120, 30, 130, "The head sways to the rhythm"});
     }
-    cond = model::make_conditions(torch::randn({B, L, kAudioChannels}), subs, tokenizer, config);
+    cond = model::make_conditions(torch::randn({B, L, config.audio_channels()}), subs, tokenizer, config);
   }
 };
 

@@ -138,6 +138,7 @@ void run_bench(const BenchOptions& o) {
     const Analysis analysis = analyze_audio(song, ao);
     const Generator generator = Generator::load(bundle.model);
     GenerateOptions g;
+    g.beats = analysis.beats.times;
     auto t0 = std::chrono::steady_clock::now();
     const MotionSequence motion = generator.generate(analysis.frames, {}, g);
     const double gen_s = seconds_since(t0);

@@ -25,6 +25,7 @@ struct EvalOptions {
   bool free_jaw = false;
   std::string rows = "all";
   int max_clips = 0;
+  bool write_motion = false;
   LlmOptions llm;
 };
 
@@ -44,6 +45,7 @@ void run_eval(const EvalOptions& o) {
   r.jaw_follows_voice = !o.free_jaw;
   r.gt_rows_only = o.rows == "gt";
   r.max_clips = o.max_clips;
+  r.write_motion = o.write_motion;
   r.output_dir = o.output;
   r.threads = worker_threads();
   for (const std::string& c : o.compare) {
@@ -95,6 +97,8 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
       ->check(CLI::IsMember({"all", "gt"}));
   cmd->add_option("--max-clips", o->max_clips, "Only the first N clips of the split in name order (0 = all)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--write-motion", o->write_motion,
+                "Also write every row's motion per clip: OUTPUT/motion/CLIP/ROW.npz (e.g. to annotate or render the oracle)");
   add_llm_options(cmd, &o->llm);
   add_output_option(cmd, &o->output, "report directory (metrics.json, metrics.md, index.html)");
   registry.add(cmd, [o] { run_eval(*o); });

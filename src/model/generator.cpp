@@ -79,6 +79,8 @@ Generator Generator::load(const std::filesystem::path& path, const std::string& 
     throw InputError(path.string(), "checkpoint header: window of " + std::to_string(impl->window) + " frames is not in [1, 65536]");
   if (static_cast<int>(impl->stats.motion_mean.size()) != impl->config.num_expressions + 3)
     throw InputError(path.string(), "checkpoint header: normalisation stats do not match the config");
+  if (impl->stats.audio_mean.size() < static_cast<std::size_t>(impl->config.audio_channels()))
+    throw InputError(path.string(), "checkpoint header: an arch-3 model needs 90 audio normalisation values");
   if (impl->config.arch >= 2 && impl->config.uses_intensity() && impl->stats.intensity_scale.size() != kSignedIntensityDims)
     throw InputError(path.string(), "checkpoint header: an arch-2 model needs the 84 intensity_scale values");
   try {
@@ -200,25 +202,25 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   out.expression_names = g.expression_names;
   if (T == 0) return out;
   if (options.window_batch < 1) throw UserError("generate: window_batch must be >= 1");
-  const std::vector<float> audio = audio_channels(features);
+  const std::vector<float> audio = audio_channels(features, options.beats);  // [T * 90]
+  const int C = c.audio_channels();
   const int L = std::min(g.window, T);
   const model::WindowLayout layout(T, L, window_starts(T, g.window, overlap(options)));
   const int workers = options.workers > 0 ? options.workers : parallel_workers();
   auto& net = const_cast<model::GeneratorNet&>(g.net);
   std::array<double, 4> guidance;
   for (std::size_t r = 0; r < 4; ++r) guidance[r] = options.region_weight(r);
-  // the conditions of a batch of windows: normalised audio [B, L, 84] and their subtitles
+  // the conditions of a batch of windows: normalised audio [B, L, C] and their subtitles
   auto prepare = [&](const std::vector<int>& windows) {
     const int count = static_cast<int>(windows.size());
-    auto a = torch::empty({count, L, kAudioChannels});
+    auto a = torch::empty({count, L, C});
     float* ap = a.data_ptr<float>();
     std::vector<std::vector<WindowSubtitle>> subs(windows.size());
     for (int w = 0; w < count; ++w) {
       const int s = layout.starts()[static_cast<std::size_t>(windows[static_cast<std::size_t>(w)])];
       for (int i = 0; i < L; ++i)
-        for (int j = 0; j < kAudioChannels; ++j)
-          ap[(w * L + i) * kAudioChannels + j] =
-              (audio[(s + i) * kAudioChannels + j] - g.stats.audio_mean[j]) / g.stats.audio_std[j];
+        for (int j = 0; j < C; ++j)
+          ap[(w * L + i) * C + j] = (audio[(s + i) * kInputChannels + j] - g.stats.audio_mean[j]) / g.stats.audio_std[j];
       if (c.uses_subtitles()) subs[static_cast<std::size_t>(w)] = window_subtitles(subtitles, features.fps, s, L);
     }
     return model::prepare_guided(net->denoiser, model::to_device(model::make_conditions(a, subs, g.tokenizer, c), g.device),

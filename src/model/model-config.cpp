@@ -117,7 +117,7 @@ ModelConfig model_config_from_json(const nlohmann::json& j) {
     c.text_encoder_dim = int_field(j, "text_encoder_dim", 0);
     c.arch = int_field(j, "arch", 1);
     c.region_dropout = j.value("region_dropout", 0.0);
-    if (c.arch < 1 || c.arch > 2) throw UserError("model config: arch " + std::to_string(c.arch) + " is not 1 or 2 (a newer think2sing?)");
+    if (c.arch < 1 || c.arch > 3) throw UserError("model config: arch " + std::to_string(c.arch) + " is not 1, 2 or 3 (a newer think2sing?)");
     if (!(c.region_dropout >= 0.0 && c.region_dropout < 1.0)) throw UserError("model config: region_dropout must be in [0, 1)");
     if (c.d_model <= 0 || c.heads <= 0 || c.d_model % c.heads != 0 || c.diffusion_steps < 1 || c.num_expressions <= 0)
       throw UserError("model config: inconsistent sizes");

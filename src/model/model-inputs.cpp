@@ -8,11 +8,44 @@
 
 namespace t2s {
 
-std::vector<float> audio_channels(const FrameFeatures& f) {
+std::vector<float> beat_phase_channels(const std::vector<double>& beats, std::size_t frames, double fps) {
+  std::vector<float> out(frames * kBeatChannels, 0.0f);
+  if (beats.size() < 4 || !(fps > 0.0)) return out;
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < beats.size(); ++i) gaps.push_back(beats[i] - beats[i - 1]);
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
+  const double period = gaps[gaps.size() / 2];
+  if (!(period > 0.0)) return out;
+  std::size_t k = 0;  // beats[k] <= t < beats[k + 1] inside the tracked stretch
+  for (std::size_t f = 0; f < frames; ++f) {
+    const double t = static_cast<double>(f) / fps;
+    while (k + 1 < beats.size() && beats[k + 1] <= t) ++k;
+    double phi;
+    if (t < beats.front()) {
+      phi = (t - beats.front()) / period;
+    } else if (k + 1 >= beats.size()) {
+      phi = static_cast<double>(beats.size() - 1) + (t - beats.back()) / period;
+    } else {
+      const double gap = beats[k + 1] - beats[k];
+      phi = static_cast<double>(k) + (gap > 0.0 ? (t - beats[k]) / gap : 0.0);
+    }
+    float* row = out.data() + f * kBeatChannels;
+    const double rates[3] = {2.0 * M_PI, M_PI, 0.5 * M_PI};
+    for (int r = 0; r < 3; ++r) {
+      row[2 * r] = static_cast<float>(std::cos(rates[r] * phi));
+      row[2 * r + 1] = static_cast<float>(std::sin(rates[r] * phi));
+    }
+  }
+  return out;
+}
+
+std::vector<float> audio_channels(const FrameFeatures& f, const std::vector<double>& beats) {
   const std::size_t T = f.frames();
-  std::vector<float> out(T * kAudioChannels, 0.0f);
+  std::vector<float> out(T * kInputChannels, 0.0f);
+  const std::vector<float> beat = beat_phase_channels(beats, T, f.fps);
   for (std::size_t k = 0; k < T; ++k) {
-    float* row = out.data() + k * kAudioChannels;
+    float* row = out.data() + k * kInputChannels;
+    std::copy_n(beat.data() + k * kBeatChannels, kBeatChannels, row + kAudioChannels);
     const float* mel = f.mel(k);
     for (int b = 0; b < 80; ++b) {
       const int src = f.mel_bands == 80 ? b : std::min(f.mel_bands - 1, b * f.mel_bands / 80);
@@ -49,7 +82,9 @@ NormStats norm_stats_from_json(const nlohmann::json& j) {
       throw UserError("normalisation stats: intensity_scale must have 84 values");
     for (float v : s.intensity_scale)
       if (!(v > 0.0f && std::isfinite(v))) throw UserError("normalisation stats: intensity_scale values must be positive");
-    if (s.audio_mean.size() != kAudioChannels || s.audio_std.size() != kAudioChannels || s.neck_mean.size() != 3 ||
+    const bool audio_ok = (s.audio_mean.size() == kAudioChannels || s.audio_mean.size() == kInputChannels) &&
+                          s.audio_std.size() == s.audio_mean.size();
+    if (!audio_ok || s.neck_mean.size() != 3 ||
         s.neck_std.size() != 3 || s.motion_mean.size() != s.motion_std.size() || s.range_mean.size() != 84)
       throw UserError("normalisation stats: wrong sizes");
     return s;

@@ -54,7 +54,7 @@ AudioEncoderImpl::AudioEncoderImpl(const ModelConfig& c, ScriptEncoder plugged) 
   // temporal convolutions (kernel 5, same padding) written as unfold + Linear (equivalent to Conv1d).
   // With GELU after these layers, Debian's libtorch 1.13 CPU build gave nondeterministic garbage
   // gradients (norms 1e12..inf) on their weights in our runs; SiLU does not (root cause not isolated).
-  conv1_ = register_module("conv1", nn::Linear(kAudioChannels * kKernel, c.d_model));
+  conv1_ = register_module("conv1", nn::Linear(static_cast<int64_t>(c.audio_channels()) * kKernel, c.d_model));
   conv2_ = register_module("conv2", nn::Linear(static_cast<int64_t>(c.d_model) * kKernel, c.d_model));
   encoder_ = register_module("encoder", make_encoder(c.d_model, c.heads, c.ff_mult, c.audio_layers));
 }
@@ -69,8 +69,10 @@ torch::Tensor frame_windows(const torch::Tensor& x, int64_t k) {
 }  // namespace
 
 torch::Tensor AudioEncoderImpl::forward(const torch::Tensor& audio) {
-  if (script_) return adapter_->forward(script_.forward(audio));  // [B, L, 84] -> [B, L, C] -> [B, L, D]
-  // audio: [B, L, 84] -> conv(k=5) [B, L, D] -> conv(k=5) [B, L, D] -> transformer [B, L, D]
+  // a plugged encoder hears the 84 acoustic channels (not an arch-3 model's beat phase):
+  // [B, L, 84] -> [B, L, C] -> [B, L, D]
+  if (script_) return adapter_->forward(script_.forward(audio.narrow(2, 0, kAudioChannels)));
+  // audio: [B, L, 84 or 90 (arch 3)] -> conv(k=5) [B, L, D] -> conv(k=5) [B, L, D] -> transformer [B, L, D]
   auto h = torch::silu(conv1_->forward(frame_windows(audio, kKernel)));
   h = torch::silu(conv2_->forward(frame_windows(h, kKernel)));
   return run_encoder(encoder_, h);

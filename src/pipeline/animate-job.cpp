@@ -124,7 +124,9 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   wrote(r.output_dir / "subtitles.srt");
 
   // 3. generator + Intensity2Motion
-  const MotionSequence motion = generator.generate(analysis.frames, subtitles, r.generate, clock.start("generate"));
+  GenerateOptions generate = r.generate;
+  generate.beats = analysis.beats.times;
+  const MotionSequence motion = generator.generate(analysis.frames, subtitles, generate, clock.start("generate"));
   write_motion(r.output_dir / "motion.npz", motion);
   wrote(r.output_dir / "motion.npz");
 

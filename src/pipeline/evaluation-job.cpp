@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -159,6 +160,20 @@ std::string metrics_markdown(const std::vector<EvaluationRow>& rows, const std::
   return md;
 }
 
+std::string row_file_name(const std::string& row_name) {
+  std::string out;
+  for (char ch : row_name) {
+    const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9')) {
+      out += c;
+    } else if (!out.empty() && out.back() != '-') {
+      out += '-';
+    }
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out.empty() ? "row" : out;
+}
+
 std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Progress& progress) {
   const ModelBundle bundle = resolve_model(q.model);
   const Generator generator = Generator::load(bundle.model);
@@ -225,11 +240,11 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     std::vector<MotionSubtitle> subtitles;
     std::vector<double> beats;
   } first;
-  GenerateOptions g;
-  g.seed = q.seed;
-  g.guidance = q.guidance;
-  g.region_guidance = q.region_guidance;
-  g.jaw_follows_voice = q.jaw_follows_voice;
+  GenerateOptions generate;
+  generate.seed = q.seed;
+  generate.guidance = q.guidance;
+  generate.region_guidance = q.region_guidance;
+  generate.jaw_follows_voice = q.jaw_follows_voice;
   auto evaluate_clip = [&](std::size_t c, const AgraIndex& idx, SingCotBackend& offline, SingCotBackend* llm) {
     const fs::path dir = q.data_dir / "clips" / clips[c];
     const ClipRecord rec = read_clip_record(dir / "record.json");
@@ -238,6 +253,8 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       throw UserError("eval: clip '" + clips[c] + "' is on head '" + gt.head_model + "', the model on '" +
                       generator.head_model() + "'");
     const FrameFeatures features = read_frame_features(dir / "features.t2sf");
+    GenerateOptions g = generate;
+    g.beats = rec.beats;
     ClipResult result;
     result.gt = std::make_unique<MotionFeatureMoments>(E);
     result.gt->add(gt);
@@ -273,6 +290,11 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       }
     }
     if (c == 0) first = {clips[c], gt, generated[1].first, features, rec.subtitles, rec.beats};
+    if (q.write_motion) {
+      const fs::path out = q.output_dir / "motion" / clips[c];
+      fs::create_directories(out);
+      for (std::size_t r = 0; r < rows.size(); ++r) write_motion(out / (row_file_name(rows[r].name) + ".npz"), generated[r].first);
+    }
     for (std::size_t r = 0; r < rows.size(); ++r) {
       EvaluationInputs inputs;
       inputs.music_beats_s = &rec.beats;
@@ -338,8 +360,8 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   std::vector<EvaluationRow> out;
   nlohmann::json report = {{"data", q.data_dir.string()}, {"split", q.split}, {"clips", clips},
                            {"model", bundle.model.string()}, {"seed", q.seed}, {"guidance", q.guidance},
-                           {"region_guidance", {g.region_weight(0), g.region_weight(1), g.region_weight(2), g.region_weight(3)}},
-                           {"jaw_follows_voice", g.jaw_follows_voice},
+                           {"region_guidance", {generate.region_weight(0), generate.region_weight(1), generate.region_weight(2), generate.region_weight(3)}},
+                           {"jaw_follows_voice", generate.jaw_follows_voice},
                            {"rows", nlohmann::json::array()},
                            {"missing_baselines", missing}};
   if (q.llm) report["llm"] = {{"url", q.llm->url}, {"model", q.llm->model}, {"offline_fallbacks", llm_fallbacks}};

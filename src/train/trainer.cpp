@@ -58,10 +58,10 @@ struct Rephrase {
 Batch make_batch(const std::vector<TrainingClip>& clips, const std::vector<WindowRef>& refs, int L, const NormStats& st,
                  const ModelConfig& c, const Rephrase* rephrase = nullptr) {
   const int64_t B = static_cast<int64_t>(refs.size());
-  const int E = c.num_expressions, M = E + 3, X = c.x_dim(), P = c.intensity_dims();
+  const int E = c.num_expressions, M = E + 3, X = c.x_dim(), P = c.intensity_dims(), C = c.audio_channels();
   const bool signed_proxy = c.arch >= 2;
   Batch b;
-  b.audio = torch::empty({B, L, kAudioChannels});
+  b.audio = torch::empty({B, L, C});
   b.x0 = torch::empty({B, L, X});
   b.intensity = torch::empty({B, L, P});
   if (!signed_proxy) b.range = torch::empty({B, 84});
@@ -85,8 +85,8 @@ Batch make_batch(const std::vector<TrainingClip>& clips, const std::vector<Windo
     }
     for (int i = 0; i < L; ++i) {
       const std::size_t f = static_cast<std::size_t>(s + i);
-      float* a = audio + (k * L + i) * kAudioChannels;
-      for (int j = 0; j < kAudioChannels; ++j) a[j] = (clip.audio[f * kAudioChannels + j] - st.audio_mean[j]) / st.audio_std[j];
+      float* a = audio + (k * L + i) * C;
+      for (int j = 0; j < C; ++j) a[j] = (clip.audio[f * kInputChannels + j] - st.audio_mean[j]) / st.audio_std[j];
       float* mo = motion + (k * L + i) * M;
       for (int j = 0; j < M; ++j) mo[j] = (clip.motion[f * M + j] - st.motion_mean[j]) / st.motion_std[j];
       float* x = x0 + (k * L + i) * X;

@@ -57,7 +57,8 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
     c.name = name;
     FrameFeatures f = read_frame_features(dir / "features.t2sf");
     c.fps = f.fps;
-    c.audio = audio_channels(f);
+    const ClipRecord rec = read_clip_record(dir / "record.json");
+    c.audio = audio_channels(f, rec.beats);
     const fs::path intensity_file = dir / "intensity.npz";
     const auto intensity = read_npz(intensity_file);  // once for both proxies
     c.amplitude = amplitude_of(intensity, intensity_file);
@@ -68,7 +69,7 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
     c.head_model = m.head_model;
     const std::size_t T = std::min({f.frames(), c.amplitude.size() / kIntensityDims, m.frames()});
     c.frames = T;
-    c.audio.resize(T * kAudioChannels);
+    c.audio.resize(T * kInputChannels);
     c.amplitude.resize(T * kIntensityDims);
     if (!c.displacement.empty()) {
       if (c.displacement.size() / kSignedIntensityDims < T)
@@ -83,7 +84,7 @@ std::vector<TrainingClip> load_training_clips(const fs::path& data_dir, const st
       std::copy_n(m.jaw_pose.data() + k * 3, 3, c.motion.data() + k * M + E);
     }
     if (variant == ModelVariant::kLyricsSub) {
-      c.subtitles = lyric_line_subtitles(read_clip_record(dir / "record.json"));
+      c.subtitles = lyric_line_subtitles(rec);
     } else if (variant != ModelVariant::kNoSub && variant != ModelVariant::kRegression) {
       c.subtitles = load_motion_subtitles(dir / "subtitles.srt");
     }
@@ -151,7 +152,7 @@ NormStats compute_norm_stats(const std::vector<TrainingClip>& clips, int window)
     }
   };
   NormStats st;
-  stats(&TrainingClip::audio, kAudioChannels, st.audio_mean, st.audio_std);
+  stats(&TrainingClip::audio, kInputChannels, st.audio_mean, st.audio_std);
   stats(&TrainingClip::neck, 3, st.neck_mean, st.neck_std);
   stats(&TrainingClip::motion, clips.front().num_expressions + 3, st.motion_mean, st.motion_std);
   std::vector<double> range(84, 0.0);

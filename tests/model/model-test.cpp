@@ -32,7 +32,7 @@ std::array<double, 4> all_regions(double w) { return {w, w, w, w}; }
 
 Conditions conditions(int64_t B, int64_t L, bool with_subtitles, const ModelConfig& c) {
   Conditions cond;
-  cond.audio = torch::randn({B, L, kAudioChannels});
+  cond.audio = torch::randn({B, L, c.audio_channels()});
   auto tok = SubtitleTokenizer::from_vocabulary(c.hash_buckets);
   if (with_subtitles) {
     auto a = tok.encode("raise slightly", c.text_max_tokens), b = tok.encode("The head turns left", c.text_max_tokens);
@@ -66,7 +66,7 @@ TEST(Blocks, ShapesOfEveryBlock) {
   auto c = tiny();
   const int64_t B = 3, L = 20;
   AudioEncoder audio(c);
-  auto a = audio->forward(torch::randn({B, L, kAudioChannels}));
+  auto a = audio->forward(torch::randn({B, L, c.audio_channels()}));
   EXPECT_EQ(a.sizes(), (std::vector<int64_t>{B, L, c.d_model}));
   MotionInitializer init(c);
   auto z = init->forward(a, torch::randn({B, L, c.x_dim()}), torch::tensor({0, 10, 49}, torch::kLong));

@@ -75,7 +75,7 @@ TEST(TrainingData, SignedIntensitiesUseOneFixedScaleForEveryWindow) {
     c.displacement.assign(c.frames * 84, 0.0f);
     for (std::size_t k = 0; k < c.frames; ++k) c.displacement[k * 84 + 1] = 0.004f * ((k % 10) / 9.0f) * (k % 20 < 10 ? 1.0f : -1.0f);
     c.neck.assign(c.frames * 3, 0.0f);
-    c.audio.assign(c.frames * kAudioChannels, 0.0f);
+    c.audio.assign(c.frames * kInputChannels, 0.0f);
     c.motion.assign(c.frames * 3, 0.0f);
   }
   const NormStats st = compute_norm_stats(clips, 40);

@@ -25,6 +25,8 @@ std::string variant_name(ModelVariant v);       // "full", "direct-flame", "lyri
 ModelVariant parse_variant(const std::string& name);  // throws UserError for an unknown name
 
 inline constexpr int kAudioChannels = 84;  // 80 log-mel + log f0 + voicing + loudness + onset
+inline constexpr int kBeatChannels = 6;    // cos/sin of the beat phase at 1, 1/2 and 1/4 the beat rate (arch 3)
+inline constexpr int kInputChannels = kAudioChannels + kBeatChannels;  // the stride of audio_channels()
 inline constexpr int kNeckDims = 3;
 inline constexpr int kIntensityDims = 42;  // eyebrows 10 + eyes 12 + mouth 20 (arch 1: unsigned dL per landmark)
 inline constexpr int kSignedIntensityDims = 84;  // eyebrows 20 + eyes 24 + mouth 40 (arch 2: signed x, y per landmark)
@@ -57,8 +59,10 @@ struct ModelConfig {
   // proxy with a fixed scale (intensity/motion-intensity.h), Intensity2Motion on the intensities alone
   // and also trained on the denoiser's predictions, per-region reconstruction balance, per-region
   // dropout to a learned null embedding, start- and end-relative subtitle positions, mean+max pooled
-  // subtitle text, per-region guidance. Absent in a checkpoint header = 1.
-  int arch = 2;
+  // subtitle text, per-region guidance. 3 (new trainings): arch 2 plus the beat phase of the mix's
+  // tracked beats as 6 more audio channels (model/model-inputs.h), so that a sway can keep time.
+  // Absent in a checkpoint header = 1.
+  int arch = 3;
   double region_dropout = 0.15;  // arch 2: each region's subtitles also dropped alone with this probability
   // Pretrained TorchScript encoders (train --audio-encoder / --text-encoder): the output width C of
   // the plugged module, mapped to D by a trainable Linear; 0 = the built-in encoder. The modules'
@@ -68,6 +72,8 @@ struct ModelConfig {
 
   // Intensity channels of x0: 42 (arch 1) or 84 (arch 2); per face region (0 eyebrows, 1 eyes, 2 mouth).
   int intensity_dims() const { return arch >= 2 ? kSignedIntensityDims : kIntensityDims; }
+  // Audio channels the model reads per frame, the first ones of audio_channels(): 84, arch 3: 90.
+  int audio_channels() const { return arch >= 3 ? kInputChannels : kAudioChannels; }
   int region_intensity_dims(int region) const;
   // Width of x0: neck 3 + intensities (full, lyrics-sub, no-sub) or neck 3 + E + jaw 3 (direct-flame, regression).
   int x_dim() const;

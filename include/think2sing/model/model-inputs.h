@@ -1,6 +1,6 @@
 #pragma once
 // What the generator reads and how it is normalised (torch-free, shared by train/ and the
-// Generator): the 84 audio channels per frame, the normalisation statistics stored in checkpoints,
+// Generator): the 90 audio channels per frame, the normalisation statistics stored in checkpoints,
 // and the subtitles of one window in frames.
 #include <array>
 #include <cstddef>
@@ -14,13 +14,22 @@
 
 namespace t2s {
 
-// Frame features -> [T * 84]: ln-mel (80 bands; other band counts are resampled by nearest band),
-// log2(f0 / 100 Hz) (0 unvoiced), voicing, loudness_dbfs / 60, onset strength. Unnormalised.
-std::vector<float> audio_channels(const FrameFeatures& features);
+// Frame features and the mix's beats (seconds) -> [T * 90]: ln-mel (80 bands; other band counts are
+// resampled by nearest band), log2(f0 / 100 Hz) (0 unvoiced), voicing, loudness_dbfs / 60, onset
+// strength, then beat_phase_channels(). Unnormalised. A model reads the first
+// ModelConfig::audio_channels() of them (arch 1-2: the 84 without the beat).
+std::vector<float> audio_channels(const FrameFeatures& features, const std::vector<double>& beats);
+
+// The beat phase phi(t) (beat k at phi = k, linear in between, continued before the first and after
+// the last beat at the median interval) as [T * 6]: cos, sin of 2 pi phi, pi phi and pi phi / 2, one
+// cycle per beat, per two beats (a sway left and right) and per four. A beat tracker that locks to
+// half or double the tempo still gives a channel at the sway's period. Zeros without 4 beats
+// (unpulsed audio: the tracker reports none).
+std::vector<float> beat_phase_channels(const std::vector<double>& beats, std::size_t frames, double fps);
 
 // Per-channel statistics of the training split, kept in the checkpoint.
 struct NormStats {
-  std::vector<float> audio_mean, audio_std;    // [84]
+  std::vector<float> audio_mean, audio_std;    // [90] (checkpoints before arch 3: [84])
   std::vector<float> neck_mean, neck_std;      // [3]  neck pose (radians)
   std::vector<float> motion_mean, motion_std;  // [E + 3] expression then jaw pose
   std::vector<float> range_mean;               // [84] mean per-window dL min (42) then max (42), metres,

@@ -17,7 +17,8 @@
 // FID_fm / FID_dfm / SND per row. metrics.json lists the baselines the bundle lacks.
 //
 // Writes metrics.json, metrics.md and index.html (bar charts per metric; for the first clip GT vs
-// generated curves per region with the subtitles as bands, jaw opening vs loudness with beats).
+// generated curves per region with the subtitles as bands, jaw opening vs loudness with beats), and
+// with `write_motion` every row's motion per clip (to annotate or render, e.g. what the oracle draws).
 #include <array>
 #include <filesystem>
 #include <optional>
@@ -53,6 +54,7 @@ struct EvaluationRequest {
   bool gt_rows_only = false;
   int max_clips = 0;           // > 0: only the first N clips of the split (name order)   // only mean GT and the model with GT subtitles (plus baselines/oracle when asked)
   std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html
+  bool write_motion = false;  // also output_dir/motion/CLIP/ROW.npz: every row's motion (ROW: row_file_name)
   int threads = 0;  // clips evaluated at once (0 = one per core); the report does not depend on it
 };
 
@@ -65,6 +67,10 @@ struct EvaluationRow {
 // Runs every row over the split and writes the report files atomically. Progress: clips (from the
 // calling thread).
 std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& request, const Progress& progress = {});
+
+// A row's name as a file name: lower case, runs of anything but [a-z0-9] as one '-' ("Think2Sing, GT
+// subtitles" -> "think2sing-gt-subtitles").
+std::string row_file_name(const std::string& row_name);
 
 // Sampling seeds: run_evaluation once per seed (into output_dir/seed-S/), then output_dir/seeds.json
 // (per row, every numeric metric's mean, sd (n - 1) and values over the seeds) and seeds.md (the

@@ -17,7 +17,7 @@ struct TrainingClip {
   std::string name;
   double fps = 30.0;
   std::size_t frames = 0;
-  std::vector<float> audio;       // [T * 84] audio_channels(), unnormalised
+  std::vector<float> audio;       // [T * 90] audio_channels() with the record's beats, unnormalised
   std::vector<float> amplitude;   // [T * 42] dL of the intensity proxy (metres)
   std::vector<float> displacement;  // [T * 84] signed displacements of the arch-2 proxy (metres); empty
                                     // for a dataset built before it existed
