@@ -70,6 +70,32 @@ void landmark_statistics(const HeadModel& head, const MotionSequence& motion, Cl
   *displacement = signed_displacement_from_landmarks(lm, n, neutral.data());
 }
 
+// The head the clip's motion is annotated on: the built-in one, or `head_spec` (e.g. a FLAME .npz)
+// for another head; null when neither applies (then only the head pose is annotated).
+std::shared_ptr<const HeadModel> annotation_head(const MotionSequence& motion, const std::string& head_spec, const fs::path& clip) {
+  if (motion.head_model == "t2s-head-v1") return load_head_model("t2s-head-v1");
+  if (head_spec.empty()) return nullptr;
+  auto head = load_head_model(head_spec);
+  if (head->num_expressions() != motion.num_expressions) {
+    throw UserError(clip.string() + ": motion has " + std::to_string(motion.num_expressions) + " expression coefficients, head '" +
+                    head_spec + "' has " + std::to_string(head->num_expressions()));
+  }
+  return head;
+}
+
+// Annotates the motion (a stable per-clip synonym seed: FNV-1a of the clip name) into r.subtitles and
+// writes subtitles.srt and record.json (last: its presence marks the clip finished) into `out`.
+void write_annotation(ClipRecord& r, const MotionSequence& motion, const HeadModel* head, const fs::path& out) {
+  AnnotationOptions opts;
+  opts.seed = 1469598103934665603ull;
+  for (unsigned char c : r.name) opts.seed = (opts.seed ^ c) * 1099511628211ull;
+  const Annotation annotation = head ? annotate_motion(*head, motion, opts) : annotate_head_pose(motion, opts);
+  r.subtitles = annotation.subtitles();
+  r.annotator_version = kAnnotatorVersion;
+  write_file_atomic(out / "subtitles.srt", write_motion_subtitles(r.subtitles));
+  write_file_atomic(out / "record.json", clip_record_json(r).dump(1) + "\n");
+}
+
 ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::string& head_spec, const std::string& features_from) {
   ClipRecord r;
   r.name = clip.filename().string();
@@ -140,22 +166,8 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
   r.fps = motion.fps;
   r.frames = motion.frames();
   r.head_model = motion.head_model;
-  std::shared_ptr<const HeadModel> head;
-  if (motion.head_model == "t2s-head-v1") {
-    head = load_head_model("t2s-head-v1");
-  } else if (!head_spec.empty()) {
-    head = load_head_model(head_spec);
-    if (head->num_expressions() != motion.num_expressions) {
-      throw UserError(clip.string() + ": motion has " + std::to_string(motion.num_expressions) + " expression coefficients, head '" +
-                      head_spec + "' has " + std::to_string(head->num_expressions()));
-    }
-  }
-  AnnotationOptions opts;
-  opts.seed = 1469598103934665603ull;  // FNV-1a of the clip name: a stable per-clip synonym seed
-  for (unsigned char c : r.name) opts.seed = (opts.seed ^ c) * 1099511628211ull;
-  Annotation annotation;
+  const std::shared_ptr<const HeadModel> head = annotation_head(motion, head_spec, clip);
   if (head) {
-    annotation = annotate_motion(*head, motion, opts);
     std::vector<float> amplitudes, displacement;
     landmark_statistics(*head, motion, &r, &amplitudes, &displacement);
     std::map<std::string, NpyArray> arrays;
@@ -164,16 +176,21 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
     arrays["fps"] = npy_float32_scalar(motion.fps);
     write_npz(out / "intensity.npz", arrays);
   } else {
-    annotation = annotate_head_pose(motion, opts);
     r.skipped.push_back("eyebrows/eyes/mouth annotation, motion intensity and displacements: motion uses head '" + motion.head_model +
                         "', which is not built in; pass --head flame:PATH to a FLAME .npz to annotate them");
   }
-  r.subtitles = annotation.subtitles();
-  r.annotator_version = kAnnotatorVersion;
-  write_file_atomic(out / "subtitles.srt", write_motion_subtitles(r.subtitles));
   fs::copy_file(clip / "motion.npz", out / "motion.npz", fs::copy_options::overwrite_existing);
-  write_file_atomic(out / "record.json", clip_record_json(r).dump(1) + "\n");
+  write_annotation(r, motion, head.get(), out);
   return r;
+}
+
+// A finished clip whose subtitles another generation of the annotation rules made: only its
+// subtitles (and record) are made again; its analysis, features and intensities do not depend on them.
+void reannotate_clip(const fs::path& clip, const fs::path& dir, const std::string& head_spec) {
+  ClipRecord r = read_clip_record(dir / "record.json");
+  const MotionSequence motion = read_motion(dir / "motion.npz");
+  const std::shared_ptr<const HeadModel> head = annotation_head(motion, head_spec, clip);
+  write_annotation(r, motion, head.get(), dir);
 }
 
 }  // namespace
@@ -208,24 +225,28 @@ DatasetBuildSummary build_dataset(const DatasetBuildOptions& o, const Progress& 
     const auto& clip = mine[i];
     const auto name = clip.filename().string();
     const fs::path final_dir = o.output / "clips" / name;
-    // a finished clip is kept unless another generation of the annotation rules made its subtitles
-    bool skip = fs::exists(final_dir / "record.json") && read_clip_record(final_dir / "record.json").annotator_version == kAnnotatorVersion;
-    if (!skip) {
-      const fs::path tmp = o.output / "clips" / ("." + name + ".tmp");
-      try {
+    // a finished clip is kept; if another generation of the annotation rules made its subtitles,
+    // those are made again (and it counts as processed)
+    bool skip = fs::exists(final_dir / "record.json");
+    const fs::path tmp = o.output / "clips" / ("." + name + ".tmp");
+    try {
+      if (skip && read_clip_record(final_dir / "record.json").annotator_version != kAnnotatorVersion) {
+        reannotate_clip(clip, final_dir, o.head);
+        skip = false;
+      } else if (!skip) {
         fs::remove_all(tmp);
         fs::create_directories(tmp);
         process_clip(clip, tmp, o.head, o.features_from);
         fs::remove_all(final_dir);
         fs::rename(tmp, final_dir);
-      } catch (const std::exception& e) {
-        std::error_code ec;
-        fs::remove_all(tmp, ec);
-        std::lock_guard lock(mutex);
-        summary.failed.push_back(name + ": " + e.what());
-        log_warn("clip '{}' failed and is skipped: {}", name, e.what());
-        return;
       }
+    } catch (const std::exception& e) {
+      std::error_code ec;
+      fs::remove_all(tmp, ec);
+      std::lock_guard lock(mutex);
+      summary.failed.push_back(name + ": " + e.what());
+      log_warn("clip '{}' failed and is skipped: {}", name, e.what());
+      return;
     }
     {
       std::lock_guard lock(mutex);
