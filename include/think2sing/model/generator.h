@@ -51,9 +51,9 @@ struct GenerateOptions {
   // The jaw closes in the song's quiet frames and stays open through sung notes (motion/jaw-voicing.h);
   // false leaves the jaw as Intensity2Motion made it (`--free-jaw`).
   bool jaw_follows_voice = true;
-  // The song's beats (seconds, the mix's beat tracker: AudioAnalysis::beats): an arch-3 model reads
+  // The song's beats (seconds, the mix's beat tracker: Analysis::beats): an arch-3 model reads
   // their phase (model/model-inputs.h); empty = no pulse (those channels zero). Earlier models ignore it.
-  std::vector<double> beats;
+  std::vector<double> beats = {};
 };
 
 // Soft limit of the generated neck pose per axis (degrees): values pass unchanged up to
