@@ -153,9 +153,13 @@ std::string srt_of(const std::string& table) {
   return out;
 }
 
-// One sample says little (the shipped model, seeds 0 / 1 / 2: 0.705 / 0.659 / 0.623), so three seeds'
-// mean is asserted. Issue 18 asks for >= 0.8; the shipped model's mean is 0.662 (the mouth and the
-// brows find 2-3 of their 6 events), so the bar here guards what it does today and the issue stays open.
+// One sample says little, so three seeds' mean is asserted. Issue 18 asks for >= 0.8. The shipped
+// model scores 0.668 / 0.668 / 0.573 (mean 0.636; the mouth finds 1-2 of its 6 events, the brows 2-3)
+// with the annotator that measures the mouth against the frame's jaw (annotator version 2; 0.705 /
+// 0.659 / 0.623 with version 1, which read the syllables of the song as smiles), so the bar here
+// guards what it does today and the issue stays open. A model retrained on version-2 subtitles with
+// the beat phase scored 0.761 / 0.693 / 0.761 (1,000 steps) and 0.833 / 0.778 / 0.767 (1,250) but
+// was not shipped (docs/MODEL.md).
 TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   const fs::path dir = test::scratch_dir("subtitle-round-trip");
@@ -182,7 +186,7 @@ TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
     sum += *a.mean_f1();
   }
   RecordProperty("mean_event_f1", std::to_string(sum / seeds));
-  EXPECT_GE(sum / seeds, 0.65);
+  EXPECT_GE(sum / seeds, 0.60);
 }
 
 }  // namespace
