@@ -52,11 +52,19 @@ class PlantedMotion : public ::testing::Test {
     return m;
   }
   float& expr(MotionSequence& m, std::size_t t, std::size_t c) { return m.expression[t * m.num_expressions + c]; }
+  void smile(MotionSequence& m, std::size_t t, float w) { expr(m, t, smile_l) = expr(m, t, smile_r) = w; }
 
   static const AnnotatedEvent* find(const Annotation& a, Region r) {
     for (const auto& e : a.events)
       if (e.subtitle.region == r) return &e;
     return nullptr;
+  }
+  // The events of region r, in time order.
+  static std::vector<const AnnotatedEvent*> in_region(const Annotation& a, Region r) {
+    std::vector<const AnnotatedEvent*> out;
+    for (const auto& e : a.events)
+      if (e.subtitle.region == r) out.push_back(&e);
+    return out;
   }
   static int count(const Annotation& a, Region r) {
     return static_cast<int>(std::count_if(a.events.begin(), a.events.end(), [&](const auto& e) { return e.subtitle.region == r; }));
@@ -110,9 +118,7 @@ TEST_F(PlantedMotion, HeadTurnAndSwayKeptNodDropped) {
   }
   auto a = annotate_motion(*head, m, {});
   ASSERT_EQ(count(a, Region::kNeck), 2) << annotation_to_json(a);
-  std::vector<const AnnotatedEvent*> neck;
-  for (const auto& e : a.events)
-    if (e.subtitle.region == Region::kNeck) neck.push_back(&e);
+  const auto neck = in_region(a, Region::kNeck);
   EXPECT_EQ(neck[0]->meaning.kinds, std::vector<MotionKind>{MotionKind::kTurnLeft});
   EXPECT_NEAR(neck[0]->subtitle.start, 2.0, 0.15);
   EXPECT_NEAR(neck[0]->subtitle.end, 4.0, 0.15);
@@ -128,14 +134,11 @@ TEST_F(PlantedMotion, SmileWhileSingingVersusClosedLips) {
   for (std::size_t t = 0; t < m.frames(); ++t) {
     double s = t / kFps;
     float w = 0.8f * (envelope(s, 1.0, 3.0, 0.3) + envelope(s, 5.0, 7.0, 0.3));
-    expr(m, t, smile_l) = w;
-    expr(m, t, smile_r) = w;
+    smile(m, t, w);
     if (s > 0.8 && s < 3.2) m.jaw_pose[3 * t] = 0.12f + 0.08f * static_cast<float>(std::sin(2 * M_PI * 3.0 * s));  // singing
   }
   auto a = annotate_motion(*head, m, {});
-  std::vector<const AnnotatedEvent*> mouth;
-  for (const auto& e : a.events)
-    if (e.subtitle.region == Region::kMouth) mouth.push_back(&e);
+  const auto mouth = in_region(a, Region::kMouth);
   ASSERT_EQ(mouth.size(), 2u) << annotation_to_json(a);
   EXPECT_EQ(mouth[0]->meaning.kinds, std::vector<MotionKind>{MotionKind::kSmileSinging}) << annotation_to_json(a);
   EXPECT_EQ(mouth[1]->meaning.kinds, std::vector<MotionKind>{MotionKind::kSmileClosed}) << annotation_to_json(a);
@@ -153,14 +156,11 @@ TEST_F(PlantedMotion, SingingIsNoSmileAndASmileWhileSingingKeepsItsIntensity) {
   for (std::size_t t = 0; t < m.frames(); ++t) {
     const double s = t / kFps;
     const float w = 0.8f * envelope(s, 5.0, 7.0, 0.3) + 0.35f * envelope(s, 9.0, 11.0, 0.3);
-    expr(m, t, smile_l) = w;
-    expr(m, t, smile_r) = w;
+    smile(m, t, w);
     m.jaw_pose[3 * t] = 0.15f - 0.15f * static_cast<float>(std::cos(2 * M_PI * 3.0 * s));  // singing throughout
   }
   const auto a = annotate_motion(*head, m, {});
-  std::vector<const AnnotatedEvent*> mouth;
-  for (const auto& e : a.events)
-    if (e.subtitle.region == Region::kMouth) mouth.push_back(&e);
+  const auto mouth = in_region(a, Region::kMouth);
   ASSERT_EQ(mouth.size(), 2u) << annotation_to_json(a);
   EXPECT_NEAR(mouth[0]->subtitle.start, 5.0, 0.2) << annotation_to_json(a);
   EXPECT_EQ(mouth[0]->meaning.intensity, MotionIntensity::kStrongly) << annotation_to_json(a);
@@ -177,8 +177,7 @@ TEST_F(PlantedMotion, ATwitchTooBriefForASubtitleIsNoEvent) {
   for (std::size_t t = 0; t < m.frames(); ++t) {
     const double s = t / kFps;
     const float w = 0.9f * envelope(s, 1.0, 1.1, 0.1) + 0.8f * envelope(s, 3.0, 4.5, 0.3);
-    expr(m, t, smile_l) = w;
-    expr(m, t, smile_r) = w;
+    smile(m, t, w);
     m.jaw_pose[3 * t] = 0.12f + 0.08f * static_cast<float>(std::sin(2 * M_PI * 3.0 * s));  // singing throughout
   }
   const auto a = annotate_motion(*head, m, {});
