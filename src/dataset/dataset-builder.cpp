@@ -186,8 +186,7 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
 
 // A finished clip whose subtitles another generation of the annotation rules made: only its
 // subtitles (and record) are made again; its analysis, features and intensities do not depend on them.
-void reannotate_clip(const fs::path& clip, const fs::path& dir, const std::string& head_spec) {
-  ClipRecord r = read_clip_record(dir / "record.json");
+void reannotate_clip(ClipRecord r, const fs::path& clip, const fs::path& dir, const std::string& head_spec) {
   const MotionSequence motion = read_motion(dir / "motion.npz");
   const std::shared_ptr<const HeadModel> head = annotation_head(motion, head_spec, clip);
   write_annotation(r, motion, head.get(), dir);
@@ -230,10 +229,13 @@ DatasetBuildSummary build_dataset(const DatasetBuildOptions& o, const Progress& 
     bool skip = fs::exists(final_dir / "record.json");
     const fs::path tmp = o.output / "clips" / ("." + name + ".tmp");
     try {
-      if (skip && read_clip_record(final_dir / "record.json").annotator_version != kAnnotatorVersion) {
-        reannotate_clip(clip, final_dir, o.head);
-        skip = false;
-      } else if (!skip) {
+      if (skip) {
+        ClipRecord done_record = read_clip_record(final_dir / "record.json");
+        if (done_record.annotator_version != kAnnotatorVersion) {
+          reannotate_clip(std::move(done_record), clip, final_dir, o.head);
+          skip = false;
+        }
+      } else {
         fs::remove_all(tmp);
         fs::create_directories(tmp);
         process_clip(clip, tmp, o.head, o.features_from);
