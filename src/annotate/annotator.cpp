@@ -151,13 +151,16 @@ Annotation annotate_motion(const HeadModel& head, const MotionSequence& motion, 
   // A rise and fall within a few frames (a lip twitch) gives an interval shorter than a subtitle
   // may be (subtitle-validator.h): too brief to be an expression, and not a valid subtitle.
   const ValidationRules rules;
-  std::erase_if(events, [&](const FrameEvent& e) {
+  auto too_brief = [&](const FrameEvent& e) {
     const auto [start, end] = event_seconds(e, motion);
     return end - start + 1e-9 < rules.min_duration(e.meaning.region);
-  });
+  };
+  std::erase_if(events, too_brief);
   add(detect_eye_events(signals, fps, o));
   add(detect_neck_events(head_rotation_degrees(motion), fps, o));
   events = resolve_overlaps(std::move(events));
+  // What an overlap trimmed may have become too brief.
+  std::erase_if(events, [&](const FrameEvent& e) { return e.measurements.contains("trimmed_frames") && too_brief(e); });
 
   result.events = to_annotated(std::move(events), motion, o);
   return result;

@@ -31,7 +31,9 @@ std::vector<FrameEvent> detect_eye_events(const FaceSignals& signals, double fps
 std::vector<FrameEvent> detect_neck_events(const std::vector<float>& rotation_deg, double fps,
                                            const AnnotationOptions& options);
 
-// Keeps, within one region, the stronger of overlapping events (then trims nothing: the weaker goes).
+// Within one region, the stronger of overlapping events keeps its frames; a weaker one keeps the longest run of
+// frames it has to itself when that is at least half of it (a smile rising while a frown lets go), else it goes.
+// A trimmed event records "trimmed_frames"; the caller re-checks the minimum duration.
 std::vector<FrameEvent> resolve_overlaps(std::vector<FrameEvent> events);
 
 }  // namespace t2s::annotate_detail

@@ -110,14 +110,31 @@ std::vector<FrameEvent> resolve_overlaps(std::vector<FrameEvent> events) {
   std::sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.strength > b.strength; });
   std::vector<FrameEvent> kept;
   for (auto& e : events) {
-    bool clash = false;
-    for (const auto& k : kept) {
-      if (k.meaning.region == e.meaning.region && e.begin < k.end && k.begin < e.end) {
-        clash = true;
-        break;
-      }
+    std::vector<const FrameEvent*> rivals;  // kept events of the region that overlap e (sharing an end frame is no overlap)
+    for (const auto& k : kept)
+      if (k.meaning.region == e.meaning.region && e.begin < k.end && k.begin < e.end) rivals.push_back(&k);
+    if (rivals.empty()) {
+      kept.push_back(std::move(e));
+      continue;
     }
-    if (!clash) kept.push_back(std::move(e));
+    // The longest run of frames that no rival covers: a trimmed event ends where its rival's subtitle begins.
+    auto taken = [&](int t) {
+      return std::any_of(rivals.begin(), rivals.end(), [&](const FrameEvent* k) { return k->begin <= t && t <= k->end; });
+    };
+    int best_begin = 0, best_len = 0;
+    for (int t = e.begin; t <= e.end; ++t) {
+      if (taken(t)) continue;
+      int u = t;
+      while (u + 1 <= e.end && !taken(u + 1)) ++u;
+      if (u - t + 1 > best_len) best_begin = t, best_len = u - t + 1;
+      t = u;
+    }
+    const int length = e.end - e.begin + 1;
+    if (2 * best_len < length) continue;
+    e.measurements["trimmed_frames"] = length - best_len;
+    e.begin = best_begin;
+    e.end = best_begin + best_len - 1;
+    kept.push_back(std::move(e));
   }
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.begin < b.begin; });
   return kept;

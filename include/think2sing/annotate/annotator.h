@@ -26,9 +26,10 @@
 namespace t2s {
 
 // The annotation rules' generation, kept in each dataset clip's record.json so that `dataset build`
-// re-annotates clips made by another one. 2 (2026-12-22): AUs against the frame's jaw with a neutral
-// expression and a fixed normaliser (annotate/face-signals.h); 1: against the neutral face, per-clip cap.
-inline constexpr int kAnnotatorVersion = 2;
+// re-annotates clips made by another one. 3: an event overlapping a stronger one of its region keeps the
+// frames it has alone when they are at least half of it (was: dropped). 2: AUs against the frame's jaw with
+// a neutral expression and a fixed normaliser (annotate/face-signals.h); 1: against the neutral face, per-clip cap.
+inline constexpr int kAnnotatorVersion = 3;
 
 struct AnnotationOptions {
   std::uint64_t seed = 0;          // synonym choice
