@@ -67,8 +67,13 @@ std::vector<FrameEvent> detect_expression_events(const std::vector<float>& veloc
     if (j >= n) break;
     while (j + 1 < n && au[minima[j + 1]] > au[minima[j]]) ++j;
     const int i1 = minima[anchor], i2 = minima[j];
-    // Step 3: onset = maximum-velocity frame inside (i1, i2).
-    const int onset = argmax_between(velocity, i1, i2);
+    // Step 3: onset = maximum-velocity frame inside (foot, i2), the foot being the last minimum before
+    // i2 still within tau/2 of the anchor: the region's velocity also carries the other AU's moves, and
+    // over a long flat stretch before the rise the fastest frame can be another expression letting go.
+    std::size_t foot = anchor;
+    for (std::size_t f = anchor + 1; f < j; ++f)
+      if (au[minima[f]] <= au[i1] + tau * 0.5) foot = f;
+    const int onset = argmax_between(velocity, minima[foot], i2);
     // Step 4: a later minimum i3 whose AU is below the plateau by more than tau; offset = the
     // maximum-velocity frame between the last plateau minimum and i3.
     float peak = au[i2];

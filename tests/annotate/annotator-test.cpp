@@ -40,6 +40,8 @@ class PlantedMotion : public ::testing::Test {
       return static_cast<std::size_t>(it - names.begin());
     };
     brow_up = col("browInnerUp");
+    brow_down_l = col("browDownLeft");
+    brow_down_r = col("browDownRight");
     blink_l = col("eyeBlinkLeft");
     blink_r = col("eyeBlinkRight");
     smile_l = col("mouthSmileLeft");
@@ -71,7 +73,7 @@ class PlantedMotion : public ::testing::Test {
   }
 
   std::shared_ptr<const HeadModel> head;
-  std::size_t brow_up = 0, blink_l = 0, blink_r = 0, smile_l = 0, smile_r = 0;
+  std::size_t brow_up = 0, brow_down_l = 0, brow_down_r = 0, blink_l = 0, blink_r = 0, smile_l = 0, smile_r = 0;
 };
 
 TEST_F(PlantedMotion, BrowRaiseOfKnownStrength) {
@@ -88,6 +90,26 @@ TEST_F(PlantedMotion, BrowRaiseOfKnownStrength) {
     EXPECT_NEAR(e->subtitle.end, 3.5, 0.15);
     EXPECT_EQ(count(a, Region::kMouth) + count(a, Region::kEyes) + count(a, Region::kNeck), 0) << annotation_to_json(a);
   }
+}
+
+// A brow raise, five still seconds, then a brow lowering: the lowering starts where the brows go down
+// (8 s), not where the raise let go (3 s). The onset is the fastest frame of the rise, and the
+// region's velocity also carries the raise's fall; searched from the last still frame before the
+// rise (annotator version 3), not from the lowest AU anywhere before it, the two no longer mix
+// (the hand-written round trip's "lower strongly" at 13.5 s read as one lowering from 3 s to 18 s).
+TEST_F(PlantedMotion, ARiseStartsAfterTheStillStretchBeforeIt) {
+  auto m = blank(12.0);
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    const double s = t / kFps;
+    expr(m, t, brow_up) = 0.9f * envelope(s, 1.0, 3.0, 0.2);  // lets go fast ...
+    expr(m, t, brow_down_l) = expr(m, t, brow_down_r) = 0.6f * envelope(s, 8.0, 10.0, 0.6);  // ... lowers slowly
+  }
+  const auto a = annotate_motion(*head, m, {});
+  const auto brows = in_region(a, Region::kEyebrows);
+  ASSERT_EQ(brows.size(), 2u) << annotation_to_json(a);
+  EXPECT_EQ(brows[1]->meaning.kinds, std::vector<MotionKind>{MotionKind::kBrowLower}) << annotation_to_json(a);
+  EXPECT_NEAR(brows[1]->subtitle.start, 8.0, 0.2) << annotation_to_json(a);
+  EXPECT_NEAR(brows[1]->subtitle.end, 10.0, 0.2) << annotation_to_json(a);
 }
 
 TEST_F(PlantedMotion, EyeClosureKeptBlinkDropped) {
