@@ -61,7 +61,8 @@ TEST(JawVoicing, TheJawClosesInQuietFramesStaysOpenThroughANoteAndIsLeftAloneEls
     EXPECT_NEAR(m.jaw_pose[k * 3 + 1], 0.0f, 1e-3) << k;
   }
   for (std::size_t k = 36; k < 84; ++k) {
-    EXPECT_NEAR(m.jaw_pose[k * 3], k % 2 ? 0.2f : 0.04f, 1e-3) << k;  // shut frames held at half the mean
+    const float floor = static_cast<float>(JawVoicingConfig{}.open_fraction * 0.08);
+    EXPECT_NEAR(m.jaw_pose[k * 3], k % 2 ? 0.2f : floor, 1e-3) << k;  // shut frames held at the floor
     EXPECT_NEAR(m.jaw_pose[k * 3 + 1], 0.05f, 1e-3) << k;
   }
   for (std::size_t k = 156; k < kFrames; ++k) EXPECT_NEAR(m.jaw_pose[k * 3], generated(k), 1e-3) << k;

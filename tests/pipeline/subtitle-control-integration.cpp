@@ -153,13 +153,10 @@ std::string srt_of(const std::string& table) {
   return out;
 }
 
-// One sample says little, so three seeds' mean is asserted. Issue 18 asks for >= 0.8. The shipped
-// model scores 0.668 / 0.668 / 0.573 (mean 0.636; the mouth finds 1-2 of its 6 events, the brows 2-3)
-// with the annotator that measures the mouth against the frame's jaw (annotator version 2; 0.705 /
-// 0.659 / 0.623 with version 1, which read the syllables of the song as smiles), so the bar here
-// guards what it does today and the issue stays open. A model retrained on version-2 subtitles with
-// the beat phase scored 0.761 / 0.693 / 0.761 (1,000 steps) and 0.833 / 0.778 / 0.767 (1,250) but
-// was not shipped (docs/MODEL.md).
+// One sample says little, so three seeds' mean is asserted, against issue 18's 0.8. The shipped model
+// (the eighth retrain, on annotator-3 subtitles) scores 0.875 on each seed; the one before it 0.636 with
+// annotator 2, whose onset search let a brow raise letting go start a lowering seconds early
+// (docs/MODEL.md).
 TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   const fs::path dir = test::scratch_dir("subtitle-round-trip");
@@ -186,7 +183,7 @@ TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
     sum += *a.mean_f1();
   }
   RecordProperty("mean_event_f1", std::to_string(sum / seeds));
-  EXPECT_GE(sum / seeds, 0.60);
+  EXPECT_GE(sum / seeds, 0.80);
 }
 
 }  // namespace
