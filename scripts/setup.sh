@@ -28,7 +28,8 @@ PACKAGES=(
   # fuzzing (make fuzz: clang's libFuzzer and sanitizer runtimes)
   clang libclang-rt-14-dev
   # the synthetic corpus: singing voices, the CMU pronouncing dictionary, and a General MIDI band
-  festival festvox-kallpc16k festvox-kdlpc16k festlex-cmu fluidsynth timgm6mb-soundfont
+  # (FluidR3 as well: the beat test renders a drummer's groove through both SoundFonts)
+  festival festvox-kallpc16k festvox-kdlpc16k festlex-cmu fluidsynth timgm6mb-soundfont fluid-soundfont-gm
   # glTF export checks (tests/export/js: glTF-Validator, three.js in headless Chromium; node >= 18,
   # so Debian's own nodejs 18 does: playwright-core is pinned to 1.61, the last for node 18)
   nodejs chromium
