@@ -14,13 +14,19 @@ constexpr double kDeg = M_PI / 180.0;
 
 // Heights of a smile, frown or brow movement (blendshape weight), by the intensity drawn for it: the
 // annotator calls a rise above 0.25 an event and above 0.5 "strongly" (annotate/annotator.h), so
-// slight ones rise 0.28-0.38 and strong ones 0.72-0.95, clear of both thresholds (singing adds to
-// the measured AU: a slight frown peaks near 0.5).
+// slight ones rise to the middle of that band, strong ones 0.72-0.95, clear of both thresholds.
+// The slight heights are set per movement by the Action Unit the annotator measures for them (30
+// held-out songs of the 330-song corpus, weights 0.28-0.38 for all three): singing adds about 0.08 to
+// a frown's AU (median 0.41, up to 0.47, so a model's small overshoot read as "strongly"), a brow
+// raise's AU is its weight (median 0.34, near the 0.25 floor). Frowns now rise 0.24-0.32 and the
+// brows 0.31-0.41, so both land near 0.37, the band's middle; a smile (median 0.41) is left as it was.
 struct HeightRange {
   double low, high;
   double draw(double unit) const { return low + (high - low) * unit; }
 };
-constexpr HeightRange kSlightExpression{0.28, 0.38};
+constexpr HeightRange kSlightExpression{0.28, 0.38};  // smiles
+constexpr HeightRange kSlightFrown{0.24, 0.32};
+constexpr HeightRange kSlightBrow{0.31, 0.41};
 constexpr HeightRange kStrongExpression{0.72, 0.95};
 
 // Vowel openness (0..1), rounding and spreading of ARPAbet vowels.
@@ -248,8 +254,8 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     // peaked at 0.59 and its "strongly" ones at 0.81, and a model trained on it drew both alike.
     // Its intensity is drawn first (strong with a probability set by the emotion, or below by the
     // leap, scaled by the singer's expressiveness), then its height in that intensity's range.
-    auto drawn_height = [&](double strong_share) {
-      return u(rng) < std::clamp(strong_share * ex, 0.0, 0.9) ? kStrongExpression.draw(u(rng)) : kSlightExpression.draw(u(rng));
+    auto drawn_height = [&](double strong_share, const HeightRange& slight) {
+      return u(rng) < std::clamp(strong_share * ex, 0.0, 0.9) ? kStrongExpression.draw(u(rng)) : slight.draw(u(rng));
     };
     double smile = 0.0, frown = 0.0, strong_share = 0.0;
     switch (e) {
@@ -260,7 +266,7 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       case Emotion::kAngry: frown = 1.0, strong_share = 0.35; break;
       case Emotion::kNeutral: break;
     }
-    const double height = drawn_height(strong_share);
+    const double height = drawn_height(strong_share, frown > 0.0 ? kSlightFrown : kSlightExpression);
     // A neutral line keeps the singer's resting smile (or none): below the annotator's threshold.
     smile = e == Emotion::kNeutral ? std::max(0.0, singer.smile_bias) : smile * height;
     frown *= height;
@@ -269,12 +275,12 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     hold_pair("mouthFrown", ls - 0.2, le + 0.3, frown, 0.4);
     // The brows the same way.
     if (e == Emotion::kSad) {
-      hold("browInnerUp", ls, le, drawn_height(0.5), 0.4);
+      hold("browInnerUp", ls, le, drawn_height(0.5, kSlightBrow), 0.4);
     } else if (e == Emotion::kAngry) {
-      hold_pair("browDown", ls, le, drawn_height(0.7), 0.35);
+      hold_pair("browDown", ls, le, drawn_height(0.7, kSlightBrow), 0.35);
       hold_pair("noseSneer", ls, le, 0.3 * vary, 0.35);
     } else if (e == Emotion::kTender) {
-      hold("browInnerUp", ls, le, kSlightExpression.draw(u(rng)), 0.4);
+      hold("browInnerUp", ls, le, kSlightBrow.draw(u(rng)), 0.4);
     }
     const double emph = (e == Emotion::kJoyful || e == Emotion::kAngry || e == Emotion::kHopeful) ? 1.25 : 0.8;
     int prev_midi = -1;
@@ -283,7 +289,7 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       const double dur = note.end - note.start, l = mean_loud(note.start, note.end);
       // Brows up on upward leaps; stronger for bigger leaps and emphatic lines.
       if (prev_midi >= 0 && note.midi - prev_midi >= 4 && e != Emotion::kAngry) {
-        const double amp = drawn_height(std::min(0.8, 0.15 + 0.1 * (note.midi - prev_midi - 4)) * emph);
+        const double amp = drawn_height(std::min(0.8, 0.15 + 0.1 * (note.midi - prev_midi - 4)) * emph, kSlightBrow);
         hold("browInnerUp", note.start - 0.1, std::max(note.end, note.start + 0.4), amp, 0.15);
         hold_pair("browOuterUp", note.start - 0.1, std::max(note.end, note.start + 0.4), amp * 0.8, 0.15);
       }
@@ -296,7 +302,7 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
       }
       if (climax) {
         hold_pair("eyeWide", note.start - 0.05, note.end, 0.75 * ex, 0.12);
-        hold("browInnerUp", note.start - 0.05, note.end, drawn_height(0.4 * emph), 0.15);
+        hold("browInnerUp", note.start - 0.05, note.end, drawn_height(0.4 * emph, kSlightBrow), 0.15);
         if ((e == Emotion::kJoyful || e == Emotion::kHopeful) && dur >= 0.6) hold_head(pitch, note.start, note.end, -12.0 * ex, 0.3);
       } else if (dur >= 0.8 && l < 0.6) {
         // Soft sustained note: close the eyes on tender, sad or calm lines, else squint on some of

@@ -70,7 +70,10 @@ std::vector<SingerProfile> make_singers(int count, std::uint64_t seed) {
     s.dynamics_db = 2.5 + 4.0 * u(rng);
     s.expressiveness = 0.7 + 0.6 * u(rng);
     s.nod_degrees = 1.5 + 4.0 * u(rng);
-    s.sway_degrees = 10.0 + 3.0 * u(rng);  // just over the annotator's 10-degree floor
+    // Clear of the annotator's 10-degree floor: a sway is three or more excursions past 10 degrees on
+    // alternate sides of the clip's median pose, and at 10-13 degrees a generated sway a few degrees
+    // off centre was read as a one-sided turn (the eighth retrain: 53 of 123 held-out sways).
+    s.sway_degrees = 13.0 + 4.0 * u(rng);
     s.sway_tendency = 0.15 + 0.5 * u(rng);
     s.smile_bias = -0.05 + 0.2 * u(rng);
     s.blink_rate = 8.0 + 16.0 * u(rng);

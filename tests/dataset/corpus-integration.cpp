@@ -187,16 +187,25 @@ TEST_F(Corpus, LyricEmotionDrivesTheFaceAndHeadFollowsTheBeat) {
 // height was emotion x expressiveness, a continuous range the annotator's threshold fell inside).
 TEST_F(Corpus, StrongAndSlightExpressionsDifferInHeight) {
   auto head = load_head_model("t2s-head-v1");
-  std::map<std::string, std::pair<double, int>> peak;  // "kind:intensity" -> (sum, count)
+  std::map<std::string, std::pair<double, int>> peak;    // "kind:intensity" -> (sum, count)
+  std::map<std::string, std::pair<double, int>> change;  // "kind:slightly" -> (sum of au_change, count)
+  std::vector<double> sway_peaks;                         // degrees
   for (const auto& entry : fs::directory_iterator(root / "corpus")) {
     if (!fs::exists(entry.path() / "motion.npz")) continue;
     const Annotation a = annotate_motion(*head, read_motion(entry.path() / "motion.npz"), {});
     for (const auto& e : a.events) {
+      if (e.meaning.region == Region::kNeck &&
+          std::find(e.meaning.kinds.begin(), e.meaning.kinds.end(), MotionKind::kSway) != e.meaning.kinds.end())
+        sway_peaks.push_back(e.measurements.at("peak_degrees"));
       if (e.meaning.kinds.empty() || e.meaning.intensity == MotionIntensity::kNone) continue;
       const std::string key = std::string(motion_kind_name(e.meaning.kinds.front())) + ":" +
                               (e.meaning.intensity == MotionIntensity::kStrongly ? "strongly" : "slightly");
       peak[key].first += e.measurements.at("au_peak");
       ++peak[key].second;
+      if (e.meaning.intensity == MotionIntensity::kSlightly) {
+        change[key].first += e.measurements.at("au_change");
+        ++change[key].second;
+      }
     }
   }
   for (const char* kind : {"smile_singing", "frown", "brow_raise"}) {
@@ -208,8 +217,26 @@ TEST_F(Corpus, StrongAndSlightExpressionsDifferInHeight) {
     std::printf("[ metrics  ] %s: mean peak strongly %.3f (%d events), slightly %.3f (%d)\n", kind, s, strong.second, w,
                 slight.second);
     EXPECT_GE(s - w, 0.3) << kind << ": strongly " << s << ", slightly " << w;
+    // A slight event rises to the middle of the annotator's "slightly" band (0.25-0.5), so that a
+    // model's small overshoot or shortfall keeps its word: slight frowns measured 0.42 on average and
+    // the Intensity2Motion oracle read half of them as "strongly" before the frown's height was set
+    // by its measured AU (synth/performer.cpp).
+    const auto& c = change[std::string(kind) + ":slightly"];
+    const double mid = c.first / c.second;
+    std::printf("[ metrics  ] %s: mean rise of the slight events %.3f\n", kind, mid);
+    EXPECT_NEAR(mid, 0.375, 0.035) << kind;
   }
+  // The same for the neck: a sway is three or more excursions past 10 degrees on alternate sides
+  // (annotate/neck-events.cpp), and at 10-13 degrees a generated sway slightly off centre read as a
+  // one-sided turn (53 of 123 held-out sways of the eighth retrain), so the corpus' sways clear it.
+  ASSERT_GE(sway_peaks.size(), 20u);
+  std::sort(sway_peaks.begin(), sway_peaks.end());
+  const double p10 = sway_peaks[sway_peaks.size() / 10];
+  std::printf("[ metrics  ] %zu sways, peak p10 %.1f, median %.1f degrees\n", sway_peaks.size(), p10,
+              sway_peaks[sway_peaks.size() / 2]);
+  EXPECT_GE(p10, 13.0);
 }
+
 
 TEST_F(Corpus, RebuildSkipsFinishedClipsAndShardsMerge) {
   auto r = test::run_think2sing("dataset build " + (root / "corpus").string() + " -o " + (root / "data").string());
