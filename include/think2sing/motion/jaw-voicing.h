@@ -22,9 +22,9 @@ struct JawVoicingConfig {
   double release_s = 0.12;      // ... and fall this slowly; run forwards and backwards, so the jaw
                                 // also opens this much before a note
   double gain = 1.3;            // a smoothed envelope >= 1 / gain counts as fully on
-  double open_fraction = 0.6;   // a sung frame opens the jaw at least this fraction of the training
-                                // corpus's mean opening (0.5 until 2026-12-22; chosen on the development
-                                // set, docs/MODEL.md "The jaw follows the voice")
+  double open_fraction = 0.75;  // a sung frame opens the jaw at least this fraction of the training
+                                // corpus's mean opening (0.5, then 0.6 until the ninth retrain; chosen
+                                // on the development set, docs/MODEL.md "The jaw follows the voice")
 };
 
 // Two envelopes per motion frame, each [T] in [0, 1], smoothed forwards and backwards:
