@@ -11,7 +11,7 @@ set -euo pipefail
 bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
 work="${2:-model-work}"
 songs="${SONGS:-330}"
-steps="${STEPS:-1000}"  # the shipped model (docs/MODEL.md); more steps resume from its checkpoint
+steps="${STEPS:-2000}"  # the shipped model (docs/MODEL.md); more steps resume from its checkpoint
 batch="${BATCH:-32}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 models="$root/models"
