@@ -106,13 +106,7 @@ double estimate_tempo(const std::vector<float>& onset, double hop_s, const BeatT
       if (score[lag] > 0.0 && (best == 0 || score[lag] > score[best])) best = lag;
     }
     if (best == 0) return 0.0;
-    double lag = static_cast<double>(best);
-    if (best > min_lag && best < top) {
-      const double a = score[best - 1], b = score[best], c = score[best + 1];
-      const double denom = a - 2 * b + c;
-      if (denom < 0.0) lag += 0.5 * (a - c) / denom;
-    }
-    return lag;
+    return best > min_lag && best < top ? refined_peak(score, static_cast<double>(best), 0.0) : static_cast<double>(best);
   };
   double lag = best_lag([&](std::size_t l) { return ac[l]; });
   if (!(lag > 0.0)) return 0.0;

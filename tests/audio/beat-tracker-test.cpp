@@ -82,6 +82,8 @@ TEST(RealGroove, BeatsHoldOnASyncopatedFunkGroove) {
     std::printf("[ metrics  ] funk groove through %s: F = %.3f, tempo %.2f BPM (%zu beats, %zu true)\n", soundfont, f,
                 beats.tempo_bpm, beats.times.size(), truth.size());
     EXPECT_NEAR(beats.tempo_bpm, 138.0, 0.02 * 138.0) << soundfont;
-    if (std::string(soundfont) == "FluidR3_GM.sf2") EXPECT_GE(f, 0.8);
+    if (std::string(soundfont) == "FluidR3_GM.sf2") {
+      EXPECT_GE(f, 0.8);
+    }
   }
 }

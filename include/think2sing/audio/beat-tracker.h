@@ -1,8 +1,8 @@
 #pragma once
 // Music beats and tempo from the onset-strength envelope (10 ms hops): tempo by the
-// autocorrelation of the envelope under a log-normal prior around 120 BPM (with the bar's
-// periodicity to settle a syncopated groove's 3:4 doubt, and the lag re-read at four and eight
-// beats; estimate_tempo), then beats by dynamic programming that trades onset strength against
+// autocorrelation of the envelope under a log-normal prior around 120 BPM (a lag that does not
+// divide the groove's repetition into whole beats is taken for a syncopation, and the lag is re-read
+// at four and eight beats; estimate_tempo), then beats by dynamic programming that trades onset strength against
 // deviation from that tempo (Ellis, "Beat tracking by dynamic programming", JNMR 2007).
 // aubio 0.4.9's causal tempo tracker was tried first and dropped: on the synthetic click
 // tracks of tests/audio/beat-tracker-test.cpp it needs ~2.5 s to lock and then skips beats
@@ -28,7 +28,8 @@ struct BeatTrackerConfig {
   double max_bpm = 240.0;
   // Weight of (ln of interval / period)^2 in the beat DP. 400: at Ellis' 100 the path wandered
   // between the sixteenths of a syncopated groove even at the right tempo (a drummer's funk groove,
-  // tests/data/real/gmd_funk138_drums: F 0.30 at 100, 0.93 at 400).
+  // tests/data/real/gmd_drummer1_funk-groove1_138.mid through FluidR3, in a numpy port of this
+  // tracker: F 0.30 at 100, 0.93 at 400).
   double tightness = 400.0;
   double min_periodicity = 0.1; // envelope autocorrelation at the tempo needed to report beats
 };
