@@ -105,9 +105,13 @@ std::vector<FrameEvent> detect_neck_events(const std::vector<float>& rot, double
     ev.measurements["peak_degrees"] = x.peak;
     actions.push_back(std::move(ev));
   }
-  // Simultaneous actions on different axes share one subtitle. An action on an axis the current
-  // subtitle already uses ends that subtitle where the new action starts (one region, one event
-  // at a time).
+  // Simultaneous actions on different axes share one subtitle ("sways to the rhythm, tilts left");
+  // simultaneous means overlapping for at least half of the shorter one. A transition is not: a
+  // tilt at one line's end that the next line's sway overlaps by a few tenths of a second gives
+  // two subtitles, not one compound claiming the tilt over the whole sway (in the corpus the
+  // overlaps of cross-axis pairs fall in two groups, under 0.3 and over 0.6 of the shorter
+  // action). An action that does not join the current subtitle ends it where the new action
+  // starts (one region, one event at a time).
   auto axis_of = [](MotionKind k) {
     switch (k) {
       case MotionKind::kHeadUp:
@@ -126,7 +130,9 @@ std::vector<FrameEvent> detect_neck_events(const std::vector<float>& rot, double
     if (!merged.empty() && a.begin <= merged.back().end) {
       auto& m = merged.back();
       const int axis = axis_of(a.meaning.kinds.front());
-      if (!uses_axis(m, axis)) {
+      const int overlap = std::min(m.end, a.end) - a.begin + 1;
+      const int shorter = std::min(m.end - m.begin + 1, a.end - a.begin + 1);
+      if (!uses_axis(m, axis) && 2 * overlap >= shorter) {
         m.end = std::max(m.end, a.end);
         m.meaning.kinds.push_back(a.meaning.kinds.front());
         m.measurements["peak_degrees"] = std::max(m.measurements["peak_degrees"], a.measurements["peak_degrees"]);

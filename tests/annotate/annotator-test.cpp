@@ -151,6 +151,35 @@ TEST_F(PlantedMotion, HeadTurnAndSwayKeptNodDropped) {
   EXPECT_EQ(a.events.size(), 2u) << annotation_to_json(a);
 }
 
+// Actions on different axes share a subtitle only while they overlap for half of the shorter one:
+// a tilt that the next sway overlaps by 0.3 s is a transition (two subtitles); a tilt held during
+// a sway is one compound subtitle over both.
+TEST_F(PlantedMotion, ATiltIntoASwayIsTwoSubtitlesATiltDuringOneIsOne) {
+  auto m = blank(24.0);
+  const float deg = static_cast<float>(M_PI / 180.0);
+  auto sway = [](double s, double a, double b) {  // 15 degrees at 1.2 Hz between a and b
+    return s >= a && s <= b ? 15.0 * std::sin(2 * M_PI * 1.2 * (s - a)) : 0.0;
+  };
+  for (std::size_t t = 0; t < m.frames(); ++t) {
+    const double s = t / kFps;
+    const double roll = 15.0 * envelope(s, 2.0, 4.0, 0.3) - 15.0 * envelope(s, 17.0, 19.0, 0.3);
+    m.neck_pose[3 * t + 1] = static_cast<float>(sway(s, 3.7, 9.0) + sway(s, 15.0, 21.0)) * deg;
+    m.neck_pose[3 * t + 2] = static_cast<float>(roll) * deg;
+  }
+  const auto a = annotate_motion(*head, m, {});
+  const auto neck = in_region(a, Region::kNeck);
+  ASSERT_EQ(neck.size(), 3u) << annotation_to_json(a);
+  EXPECT_EQ(neck[0]->meaning.kinds, std::vector<MotionKind>{MotionKind::kTiltRight});
+  EXPECT_NEAR(neck[0]->subtitle.start, 2.0, 0.15);
+  EXPECT_NEAR(neck[0]->subtitle.end, 3.7, 0.15);  // ends where the sway starts
+  EXPECT_EQ(neck[1]->meaning.kinds, std::vector<MotionKind>{MotionKind::kSway});
+  EXPECT_NEAR(neck[1]->subtitle.start, 3.7, 0.15);
+  EXPECT_NEAR(neck[1]->subtitle.end, 9.0, 0.25);
+  EXPECT_EQ(neck[2]->meaning.kinds, (std::vector<MotionKind>{MotionKind::kSway, MotionKind::kTiltLeft}));
+  EXPECT_NEAR(neck[2]->subtitle.start, 15.0, 0.25);
+  EXPECT_NEAR(neck[2]->subtitle.end, 21.0, 0.25);
+}
+
 TEST_F(PlantedMotion, SmileWhileSingingVersusClosedLips) {
   auto m = blank(9.0);
   for (std::size_t t = 0; t < m.frames(); ++t) {
