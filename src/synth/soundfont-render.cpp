@@ -24,11 +24,14 @@ std::filesystem::path find_soundfont() {
                   "or set THINK2SING_SOUNDFONT; scripts/setup.sh installs it)");
 }
 
-StereoAudio render_soundfont(const std::string& midi, int sample_rate, double seconds, const std::filesystem::path& scratch) {
+StereoAudio render_soundfont(const std::string& midi, int sample_rate, double seconds, const std::filesystem::path& scratch,
+                             const std::filesystem::path& soundfont) {
+  const std::filesystem::path sf2 = soundfont.empty() ? find_soundfont() : soundfont;
+  if (!std::filesystem::exists(sf2)) throw UserError("no such SoundFont '" + sf2.string() + "'");
   const std::filesystem::path mid = scratch / "band.mid", wav = scratch / "band.wav";
   write_file_atomic(mid, midi);
   const std::string command = "fluidsynth -ni -q -R 1 -C 1 -g 0.5 -r " + std::to_string(sample_rate) + " -T wav -O s16 -F " +
-                              shell_quote(wav.string()) + " " + shell_quote(find_soundfont().string()) + " " + shell_quote(mid.string());
+                              shell_quote(wav.string()) + " " + shell_quote(sf2.string()) + " " + shell_quote(mid.string());
   std::string output;
   const int status = run_shell(command, &output);
   std::filesystem::remove(mid);

@@ -62,9 +62,7 @@ static Beats track_groove(const std::string& soundfont) {
   const fs::path dir = fs::path(T2S_TEST_WORK) / "beats";
   fs::create_directories(dir);
   const std::string midi = read_binary_file(fs::path(T2S_TEST_DATA) / "real" / "gmd_drummer1_funk-groove1_138.mid", 1 << 20);
-  ::setenv("THINK2SING_SOUNDFONT", ("/usr/share/sounds/sf2/" + soundfont).c_str(), 1);
-  const StereoAudio audio = render_soundfont(midi, 22050, 28.0, dir);
-  ::unsetenv("THINK2SING_SOUNDFONT");
+  const StereoAudio audio = render_soundfont(midi, 22050, 28.0, dir, fs::path("/usr/share/sounds/sf2") / soundfont);
   std::vector<float> mono(audio.left.size());
   for (std::size_t i = 0; i < mono.size(); ++i) mono[i] = 0.5f * (audio.left[i] + audio.right[i]);
   const fs::path path = dir / ("gmd-funk138-" + soundfont + ".wav");

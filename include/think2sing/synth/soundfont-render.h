@@ -18,8 +18,9 @@ struct StereoAudio {
 };
 
 // Renders `midi` (the bytes of a MIDI file) through fluidsynth at `sample_rate`, cut or padded to
-// `seconds`. `scratch` is a directory for the two temporary files. Throws UserError when fluidsynth
-// is missing or fails.
-StereoAudio render_soundfont(const std::string& midi, int sample_rate, double seconds, const std::filesystem::path& scratch);
+// `seconds`. `scratch` is a directory for the two temporary files; `soundfont` is find_soundfont()'s
+// when empty. Throws UserError when fluidsynth is missing or fails.
+StereoAudio render_soundfont(const std::string& midi, int sample_rate, double seconds, const std::filesystem::path& scratch,
+                             const std::filesystem::path& soundfont = {});
 
 }  // namespace t2s
