@@ -26,12 +26,14 @@
 namespace t2s {
 
 // The annotation rules' generation, kept in each dataset clip's record.json so that `dataset build`
-// re-annotates clips made by another one. 3: an event overlapping a stronger one of its region keeps the
+// re-annotates clips made by another one. 4: actions on different neck axes share a subtitle only while
+// they overlap for half of the shorter one (was: any overlap, so a tilt into the next line's sway made
+// one compound over both). 3: an event overlapping a stronger one of its region keeps the
 // frames it has alone when they are at least half of it (was: dropped), and an expression's onset is
 // searched from the still frames just before its rise (was: from the lowest AU anywhere before it, so
 // another expression letting go could start it seconds early). 2: AUs against the frame's jaw with
 // a neutral expression and a fixed normaliser (annotate/face-signals.h); 1: against the neutral face, per-clip cap.
-inline constexpr int kAnnotatorVersion = 3;
+inline constexpr int kAnnotatorVersion = 4;
 
 struct AnnotationOptions {
   std::uint64_t seed = 0;          // synonym choice
