@@ -5,13 +5,14 @@
 #
 #   scripts/make-model.sh BINARY [WORK_DIR]      (the Makefile's `make model`)
 #
-# Override the size with SONGS=…, STEPS=…, BATCH=… (docs/MODEL.md records what was shipped); BASELINES="regression
+# Override the size with SONGS=…, STEPS=…, BASELINE_STEPS=…, BATCH=… (docs/MODEL.md records what was shipped); BASELINES="regression
 # direct-flame lyrics-sub" also trains those variants on the same split (models/think2sing-small-VARIANT.t2s).
 set -euo pipefail
 bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
 work="${2:-model-work}"
 songs="${SONGS:-330}"
-steps="${STEPS:-2000}"  # the shipped model (docs/MODEL.md); more steps resume from its checkpoint
+steps="${STEPS:-2500}"  # the shipped model (docs/MODEL.md); more steps resume from its checkpoint
+baseline_steps="${BASELINE_STEPS:-2000}"  # the shipped regression and direct-flame (lyrics-sub: 1,000)
 batch="${BATCH:-32}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 models="$root/models"
@@ -42,7 +43,7 @@ for variant in ${BASELINES:-}; do
   resume=()
   [ -f "$work/run-$variant/checkpoint.t2s" ] && resume=(--resume)
   "$bin" --threads 1 train "$work/data" -o "$work/run-$variant" --preset small --variant "$variant" \
-    --train-steps "$steps" --batch-size "$batch" --seed 2026 --checkpoint-every 250 --eval-windows 64 \
+    --train-steps "$baseline_steps" --batch-size "$batch" --seed 2026 --checkpoint-every 250 --eval-windows 64 \
     --release "$models/think2sing-small-$variant.t2s" "${resume[@]}"
 done
 echo "make-model: done in $(( $(date +%s) - start )) s" >&2
