@@ -1,7 +1,6 @@
 // Beats and tempo of synthesised click tracks and of a drummer's syncopated groove; the F-measure used to score them.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 

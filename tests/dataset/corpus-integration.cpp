@@ -237,7 +237,6 @@ TEST_F(Corpus, StrongAndSlightExpressionsDifferInHeight) {
   EXPECT_GE(p10, 13.0);
 }
 
-
 TEST_F(Corpus, RebuildSkipsFinishedClipsAndShardsMerge) {
   auto r = test::run_think2sing("dataset build " + (root / "corpus").string() + " -o " + (root / "data").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
