@@ -55,6 +55,9 @@ void add_train_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--train-steps", t.steps, "Optimiser steps")->check(CLI::Range(1, 100000000));
   cmd->add_option("--batch-size", t.batch_size, "Windows per step and worker (paper: 64)")->check(CLI::Range(1, 4096));
   cmd->add_option("--lr", t.lr, "Adam learning rate (paper: 4e-4)")->check(CLI::Range(1e-7, 1.0));
+  cmd->add_option("--lr-schedule", t.lr_schedule, "constant (paper), or cosine: down to --lr-final x --lr at the last step")
+      ->check(CLI::IsMember({"constant", "cosine"}));
+  cmd->add_option("--lr-final", t.lr_final, "The cosine schedule's last rate, as a fraction of --lr")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--window", t.window, "Training window length in frames")->check(CLI::Range(8, 4096));
   cmd->add_option("--checkpoint-every", t.checkpoint_every, "Write a checkpoint every N steps")->check(CLI::Range(1, 100000000));
   cmd->add_option("--log-every", t.log_every, "Log losses and adaptive weights every N steps")->check(CLI::Range(1, 100000000));

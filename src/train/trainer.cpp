@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -264,6 +265,13 @@ CheckpointFile read_resume_checkpoint(const fs::path& ckpt, const fs::path& dir,
 
 }  // namespace
 
+double learning_rate(const TrainOptions& opt, int step) {
+  if (opt.lr_schedule == "constant") return opt.lr;
+  if (opt.lr_schedule != "cosine") throw UserError("train: unknown learning-rate schedule '" + opt.lr_schedule + "'");
+  const double f = std::clamp(static_cast<double>(step) / std::max(1, opt.steps), 0.0, 1.0);
+  return opt.lr * (opt.lr_final + (1.0 - opt.lr_final) * 0.5 * (1.0 + std::cos(std::acos(-1.0) * f)));
+}
+
 TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.batch_size < 1 || opt.window < 8 || opt.steps < 1 || opt.checkpoint_every < 1 || opt.log_every < 1)
@@ -283,6 +291,10 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   nlohmann::json train_json = {{"preset", opt.preset}, {"variant", opt.variant}, {"batch_size", opt.batch_size},
                                {"lr", opt.lr}, {"window", opt.window}, {"seed", opt.seed}};
   if (world > 1) train_json["world_size"] = world;  // absent = 1 (checkpoints of one process)
+  if (opt.lr_schedule != "constant") {  // absent = constant (checkpoints before the schedules)
+    train_json["lr_schedule"] = opt.lr_schedule;
+    train_json["lr_final"] = opt.lr_final;
+  }
   std::string audio_script, text_script;
   if (!opt.audio_encoder.empty()) {
     audio_script = read_bytes(opt.audio_encoder);
@@ -319,14 +331,18 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
         if (ht.contains(k)) return ht.at(k);
         if (k == "world_size") return 1;
         if (k == "audio_encoder" || k == "text_encoder") return "none";
+        if (k == "lr_schedule") return "constant";
         return ht.at(k);  // throws: a required value is missing
       };
       for (const auto& [k, v] : train_json.items())
-        if (stored(k) != v)
+        if (k != "lr_final" && stored(k) != v)
           throw UserError("--resume: the checkpoint was trained with " + k + " = " + stored(k).dump() + ", not " + v.dump());
       if (stored("world_size") != world)
         throw UserError("--resume: the checkpoint was trained with world_size = " + stored("world_size").dump() +
                         ", not " + std::to_string(world));
+      if (train_json.contains("lr_final") && stored("lr_final") != train_json["lr_final"])
+        throw UserError("--resume: the checkpoint was trained with lr_final = " + stored("lr_final").dump() + ", not " +
+                        train_json["lr_final"].dump());
       for (const char* k : {"audio_encoder", "text_encoder"})  // resuming without the flag keeps the checkpoint's
         if (ht.contains(k)) train_json[k] = ht.at(k);
       config = model_config_from_json(h.at("config"));
@@ -444,6 +460,8 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     if (world > 1) refs = std::vector<WindowRef>(refs.begin() + row0, refs.begin() + row0 + B);
     const Rephrase rephrase{step_seed(opt.seed ^ 0x5EEDu, step), world > 1 ? row0 : 0};
     Batch b = make_batch(train, refs, opt.window, stats, config, config.arch >= 2 ? &rephrase : nullptr);
+    const double rate = learning_rate(opt, step);
+    for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
     Conditions cond = model::make_conditions(b.audio, b.subtitles, tokenizer, config);
     // every random tensor is drawn for the global batch on the CPU (world = 1: exactly the batch)
     // classifier-free guidance dropout: every region of a window at once, and (arch 2) each region alone
@@ -504,6 +522,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     if (lead) {
       nlohmann::json rec = {{"step", step + 1}, {"loss", lv}, {"recon", logged[1]},
                             {"vel", logged[2]}, {"acc", logged[3]}, {"grad_norm", grad_norm}};
+      if (opt.lr_schedule != "constant") rec["lr"] = rate;
       if (config.uses_intensity()) {
         rec["i2m_recon"] = logged[4];
         rec["i2m_vel"] = logged[5];

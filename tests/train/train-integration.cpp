@@ -132,6 +132,42 @@ TEST_F(Train, CorruptOrMismatchingCheckpointsAreRefused) {
   EXPECT_NE(r.output.find("not a think2sing checkpoint"), std::string::npos) << r.output;
 }
 
+// --lr-schedule cosine: the rate falls from --lr to --lr-final x --lr over the run, the first update
+// is the constant run's, the later ones are not; a constant run's checkpoint is not resumed as cosine.
+TEST_F(Train, ACosineScheduleLowersTheRateAndIsKeptByTheCheckpoint) {
+  const fs::path dir = test::scratch_dir("train-cosine");
+  auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + dir.string() +
+                                " --train-steps 20 --batch-size 4 --window 32 --checkpoint-every 20 --log-every 4"
+                                " --eval-windows 8 --seed 3 --lr-schedule cosine --lr-final 0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir / "metrics.jsonl");
+  std::vector<double> rates;
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    if (j.contains("lr")) rates.push_back(j.at("lr").get<double>());
+  }
+  ASSERT_EQ(rates.size(), 20u);
+  EXPECT_DOUBLE_EQ(rates.front(), 4e-4);
+  for (std::size_t i = 1; i < rates.size(); ++i) EXPECT_LT(rates[i], rates[i - 1]) << i;
+  // the last update is step 19 of 20, one step short of the end: 4e-5 + 3.6e-4 (1 + cos 0.95 pi) / 2
+  EXPECT_NEAR(rates.back(), 4e-5 + 3.6e-4 * 0.5 * (1.0 + std::cos(std::acos(-1.0) * 19.0 / 20.0)), 1e-12);
+  auto losses = test::step_losses(dir / "metrics.jsonl");
+  auto reference = test::step_losses(run / "metrics.jsonl");
+  EXPECT_EQ(losses[2], reference[2]);  // after one update at the full rate
+  EXPECT_NE(losses[20], reference[20]);
+
+  const fs::path constant = test::scratch_dir("train-cosine-refused");
+  fs::copy_file(checkpoint_path(run), checkpoint_path(constant));
+  r = test::run_think2sing("-q train " + data.string() + " -o " + constant.string() + kArgs + " --lr-schedule cosine --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("lr_schedule"), std::string::npos) << r.output;
+  r = test::run_think2sing("-q train " + data.string() + " -o " + dir.string() +
+                           " --train-steps 30 --batch-size 4 --window 32 --seed 3 --lr-schedule cosine --lr-final 0.2 --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("lr_final"), std::string::npos) << r.output;
+}
+
 TEST_F(Train, TheGeneratorLoadsTheCheckpointAndMakesMotion) {
   Generator g = Generator::load(checkpoint_path(run));
   EXPECT_EQ(g.trained_steps(), 200);

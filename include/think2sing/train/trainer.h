@@ -27,6 +27,10 @@ struct TrainOptions {
   int steps = 2000;
   int batch_size = 64;
   double lr = 4e-4;
+  // "constant" (the paper), or "cosine": from lr at step 0 down to lr_final x lr at step `steps`
+  // (the horizon is this call's steps: resuming with more steps continues on the longer curve).
+  std::string lr_schedule = "constant";
+  double lr_final = 0.1;
   int window = 120;
   int checkpoint_every = 200;
   int log_every = 20;       // adaptive weights are recomputed every log_every steps
@@ -61,6 +65,9 @@ struct TrainResult {
 
 // Trains; progress(step, steps, "loss ..."). Throws UserError for a bad dataset, a checkpoint that
 // does not match the options, or a wrong/corrupt checkpoint file. Not thread-safe (libtorch global RNG).
+// The learning rate of step `step` (0-based) under the options' schedule.
+double learning_rate(const TrainOptions& options, int step);
+
 TrainResult train_generator(const TrainOptions& options, const Progress& progress = {});
 
 // Path of the checkpoint in a run directory.
