@@ -120,6 +120,9 @@ for name, why in variant_why.items():
             text += " (so here the intensity proxy does not help the model follow the subtitles)"
         if oracle_window and oracle_mean:
             text += ". What the Intensity2Motion mapping itself costs is below (oracle rows)"
+        elif oracle_fixed:
+            text += (f". The Intensity2Motion mapping alone, on GT intensities, has LVE {oracle_fixed['lve_mm']:.2f} mm "
+                     "(the oracle row below): most of the full model's lip error is the generated intensities', not the mapper's")
         else:
             text += (". Not measured: how much the Intensity2Motion mapping itself costs the full model (an oracle row, GT "
                      "intensities through the mapper, would say: `eval --oracle`)")
