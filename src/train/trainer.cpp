@@ -276,6 +276,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.batch_size < 1 || opt.window < 8 || opt.steps < 1 || opt.checkpoint_every < 1 || opt.log_every < 1)
     throw UserError("train: batch size >= 1, window >= 8, steps >= 1 and positive intervals are required");
+  learning_rate(opt, 0);  // an unknown schedule fails here, before the data is loaded
   const DistributedEnv& env = opt.distributed;
   if (env.world_size < 1 || env.rank < 0 || env.rank >= env.world_size)
     throw UserError("train: rank " + std::to_string(env.rank) + " of " + std::to_string(env.world_size) + " workers");

@@ -63,11 +63,11 @@ struct TrainResult {
   double seconds = 0.0;
 };
 
-// Trains; progress(step, steps, "loss ..."). Throws UserError for a bad dataset, a checkpoint that
-// does not match the options, or a wrong/corrupt checkpoint file. Not thread-safe (libtorch global RNG).
-// The learning rate of step `step` (0-based) under the options' schedule.
+// The learning rate of step `step` (0-based) under the options' schedule; UserError for an unknown one.
 double learning_rate(const TrainOptions& options, int step);
 
+// Trains; progress(step, steps, "loss ..."). Throws UserError for a bad dataset, a checkpoint that
+// does not match the options, or a wrong/corrupt checkpoint file. Not thread-safe (libtorch global RNG).
 TrainResult train_generator(const TrainOptions& options, const Progress& progress = {});
 
 // Path of the checkpoint in a run directory.
