@@ -116,6 +116,12 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
     a.vocals_path = options.vocals.string();
   } else if (options.separate_vocals) {
     extract_separated_features(decoder, features, own_beats ? &mix_features : nullptr, front, "vocal separation");
+  } else if (options.voice_features) {
+    // the model hears the mix; the jaw stage also gets the voice's estimate (one decode for both)
+    FeatureExtractor voice(options.fps);
+    extract_separated_features(decoder, voice, &features, front, "audio features and vocal estimate");
+    a.voice = voice.take_frames();
+    a.vocals_source = "mix";
   } else {
     extract_features(decoder, features, front, "audio features");
     a.vocals_source = "mix";

@@ -65,6 +65,12 @@ void add_train_command(CLI::App& root, CommandRegistry& registry) {
                   "Spawn N local data-parallel workers (Gloo; --batch-size is per worker, --threads is shared among them)")
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--resume", t.resume, "Continue bit-identically from the last checkpoint in the output directory");
+  cmd->add_option("--init-from", t.init_from,
+                  "Start a new run from this checkpoint's or model's weights (same preset and variant; fine-tuning)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--own-intensity-share", t.own_intensity_share,
+                  "Share of the Intensity2Motion loss taken through the denoiser's own intensities (the rest through GT's)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--audio-encoder", o->audio_encoder,
                   "Pretrained TorchScript audio encoder, frozen: [B, L, 84] -> [B, L, C] (default: trained with the model)")
       ->check(CLI::ExistingFile);

@@ -244,7 +244,8 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
       out.neck_pose[static_cast<std::size_t>(f) * 3 + j] =
           static_cast<float>(limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j]));
   denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
-  if (options.jaw_follows_voice) apply_jaw_voicing(out, jaw_voicing(features), g.stats.motion_mean[static_cast<std::size_t>(E)]);
+  if (options.jaw_follows_voice)
+    apply_jaw_voicing(out, jaw_voicing(features, options.voice), g.stats.motion_mean[static_cast<std::size_t>(E)]);
   return out;
 }
 

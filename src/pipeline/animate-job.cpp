@@ -5,6 +5,7 @@
 
 #include "think2sing/annotate/subtitle-validator.h"
 #include "think2sing/audio/analysis.h"
+#include "think2sing/audio/live-voice.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
@@ -79,6 +80,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   analysis_options.lyrics = r.lyrics;
   analysis_options.vocals = r.vocals;
   analysis_options.separate_vocals = r.separate_vocals;
+  analysis_options.voice_features = r.generate.jaw_follows_voice;  // the jaw stage's live-voice gate
   if (index) analysis_options.thresholds = index->thresholds();
   else if (!bundle.thresholds.empty()) analysis_options.thresholds = load_thresholds(bundle.thresholds);
   const Analysis analysis = analyze_audio(r.audio, analysis_options, clock.start("analyze"));
@@ -126,6 +128,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   // 3. generator + Intensity2Motion
   GenerateOptions generate = r.generate;
   generate.beats = analysis.beats.times;
+  generate.voice = analysis.voice_frames();
   const MotionSequence motion = generator.generate(analysis.frames, subtitles, generate, clock.start("generate"));
   write_motion(r.output_dir / "motion.npz", motion);
   wrote(r.output_dir / "motion.npz");
@@ -151,6 +154,12 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   }
   clock.stop();
 
+  // how far the jaw stage treated the voice as live (motion/jaw-voicing.h), and why
+  nlohmann::json jaw_live = nullptr;
+  if (r.generate.jaw_follows_voice && generate.voice) {
+    const double liveliness = pitch_liveliness(*generate.voice);
+    jaw_live = {{"pitch_liveliness_st", liveliness}, {"weight", live_weight(liveliness)}};
+  }
   const int overlap = generator.overlap(r.generate);
   const std::vector<int> starts = window_starts(static_cast<int>(motion.frames()), generator.window(), overlap);
   std::vector<int> joins;  // where a window's contribution starts (cross-fade begins) or the previous one ends
@@ -173,6 +182,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
       {"subtitles", subtitles_info},
       {"generate", {{"seed", r.generate.seed}, {"guidance", r.generate.guidance}, {"region_guidance", region_guidance},
                     {"steps", r.generate.steps}, {"jaw_follows_voice", r.generate.jaw_follows_voice},
+                    {"jaw_live_voice", jaw_live},
                     {"overlap_frames", overlap},
                     {"windows", starts.size()},
                     {"seam", {{"joins", seam.joins}, {"seamless", seam.seamless()},

@@ -292,6 +292,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   nlohmann::json train_json = {{"preset", opt.preset}, {"variant", opt.variant}, {"batch_size", opt.batch_size},
                                {"lr", opt.lr}, {"window", opt.window}, {"seed", opt.seed}};
   if (world > 1) train_json["world_size"] = world;  // absent = 1 (checkpoints of one process)
+  if (opt.own_intensity_share != 0.5) train_json["own_intensity_share"] = opt.own_intensity_share;  // absent = 0.5
   if (opt.lr_schedule != "constant") {  // absent = constant (checkpoints before the schedules)
     train_json["lr_schedule"] = opt.lr_schedule;
     train_json["lr_final"] = opt.lr_final;
@@ -327,24 +328,41 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     if (h.value("kind", "") != kCheckpointKind) throw InputError(ckpt.string(), "not a generator checkpoint");
     try {
       const auto& ht = h.at("train");
-      // values a checkpoint may lack: world_size (1), the plugged encoders (none)
-      auto stored = [&](const std::string& k) -> nlohmann::json {
-        if (ht.contains(k)) return ht.at(k);
+      // values a checkpoint (and train_json) may lack: world_size (1), the plugged encoders (none),
+      // the schedule (constant), the own-intensity share (0.5)
+      auto absent = [](const std::string& k) -> nlohmann::json {
         if (k == "world_size") return 1;
         if (k == "audio_encoder" || k == "text_encoder") return "none";
         if (k == "lr_schedule") return "constant";
-        return ht.at(k);  // throws: a required value is missing
+        if (k == "own_intensity_share") return 0.5;
+        return nullptr;
       };
-      for (const auto& [k, v] : train_json.items())
-        if (k != "lr_final" && stored(k) != v)
-          throw UserError("--resume: the checkpoint was trained with " + k + " = " + stored(k).dump() + ", not " + v.dump());
+      auto stored = [&](const std::string& k) -> nlohmann::json {
+        if (ht.contains(k) || absent(k).is_null()) return ht.at(k);  // throws: a required value is missing
+        return absent(k);
+      };
+      auto asked = [&](const std::string& k) { return train_json.contains(k) ? train_json.at(k) : absent(k); };
+      // every setting either side has, but lr_final (below), where the run started from, and the
+      // encoders (resuming without their flags keeps the checkpoint's)
+      std::vector<std::string> keys;
+      for (const auto& [k, v] : train_json.items()) keys.push_back(k);
+      for (const auto& [k, v] : ht.items())
+        if (!train_json.contains(k)) keys.push_back(k);
+      for (const std::string& k : keys) {
+        if (k == "lr_final" || k == "init_from" || k == "world_size" ||
+            (!train_json.contains(k) && (k == "audio_encoder" || k == "text_encoder")))
+          continue;
+        if (stored(k) != asked(k))
+          throw UserError("--resume: the checkpoint was trained with " + k + " = " + stored(k).dump() + ", not " +
+                          asked(k).dump());
+      }
       if (stored("world_size") != world)
         throw UserError("--resume: the checkpoint was trained with world_size = " + stored("world_size").dump() +
                         ", not " + std::to_string(world));
       if (train_json.contains("lr_final") && stored("lr_final") != train_json["lr_final"])
         throw UserError("--resume: the checkpoint was trained with lr_final = " + stored("lr_final").dump() + ", not " +
                         train_json["lr_final"].dump());
-      for (const char* k : {"audio_encoder", "text_encoder"})  // resuming without the flag keeps the checkpoint's
+      for (const char* k : {"audio_encoder", "text_encoder", "init_from"})  // resuming without the flag keeps the checkpoint's
         if (ht.contains(k)) train_json[k] = ht.at(k);
       config = model_config_from_json(h.at("config"));
       stats = norm_stats_from_json(h.at("norm"));
@@ -378,6 +396,30 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
       config.text_encoder_dim = static_cast<int>(plugged.text.out_dim);
     }
   }
+  CheckpointFile init;
+  if (!opt.init_from.empty()) {
+    if (opt.resume) throw UserError("--init-from starts a new run from a model's weights; --resume continues this run");
+    if (!fs::exists(opt.init_from)) throw UserError("--init-from: no such file '" + opt.init_from.string() + "'");
+    init = read_resume_checkpoint(opt.init_from, opt.init_from.parent_path(), pg.get());
+    const auto& h = init.header;
+    if (h.value("kind", "") != kCheckpointKind) throw InputError(opt.init_from.string(), "not a generator checkpoint");
+    try {
+      const std::string was = h.at("train").value("variant", std::string("full")),
+                        size = h.at("train").value("preset", std::string("small"));
+      if (was != opt.variant || size != opt.preset)
+        throw UserError("--init-from: '" + opt.init_from.string() + "' is a " + size + " " + was + " model, not " +
+                        opt.preset + " " + opt.variant);
+      if (!audio_script.empty() || !text_script.empty() || h.at("train").contains("audio_encoder") ||
+          h.at("train").contains("text_encoder"))
+        throw UserError("--init-from: plugged encoders are not supported");
+      config = model_config_from_json(h.at("config"));
+      stats = norm_stats_from_json(h.at("norm"));
+      words = h.at("vocabulary").get<std::vector<std::string>>();
+      train_json["init_from"] = {{"file", opt.init_from.string()}, {"step", h.value("step", 0)}};
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(opt.init_from.string(), std::string("checkpoint header: ") + e.what());
+    }
+  }
   if (config.num_expressions != static_cast<int>(train.front().num_expressions))
     throw UserError("the dataset's head model has " + std::to_string(train.front().num_expressions) +
                     " expressions, the checkpoint " + std::to_string(config.num_expressions));
@@ -402,6 +444,17 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
       gen.set_state(rng.cpu());
     } catch (const c10::Error& e) {
       throw InputError(ckpt.string(), std::string("checkpoint weights do not match the model: ") + e.what_without_backtrace());
+    }
+  }
+  if (!opt.init_from.empty()) {
+    try {
+      std::istringstream in(init.archive);
+      torch::serialize::InputArchive archive, m;
+      archive.load_from(in, device);
+      archive.read("model", m);
+      net->load(m);
+    } catch (const c10::Error& e) {
+      throw InputError(opt.init_from.string(), std::string("checkpoint weights do not load: ") + e.what_without_backtrace());
     }
   }
   if (pg) {  // every worker starts from rank 0's weights (Adam state: the same checkpoint bytes)
@@ -490,7 +543,8 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
         // semantic gradient that makes the predicted intensities ones that map to the right motion
         auto m_pred = net->i2m->forward(x0_hat.narrow(2, kNeckDims, config.intensity_dims()));
         auto pred_terms = motion_terms(m_pred, b.motion);
-        for (int k = 0; k < 3; ++k) i2m_terms[k] = 0.5 * (i2m_terms[k] + pred_terms[k]);
+        const double own = opt.own_intensity_share;
+        for (int k = 0; k < 3; ++k) i2m_terms[k] = (1.0 - own) * i2m_terms[k] + own * pred_terms[k];
       }
       if (adapt) update_weights(i2m_terms, net->i2m->named_parameters()["out.weight"], lambda + 3, pg.get());
       loss = loss + lambda[3] * i2m_terms[0] + lambda[4] * i2m_terms[1] + lambda[5] * i2m_terms[2];

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "think2sing/core/error.h"
 
 namespace t2s {
@@ -30,20 +32,22 @@ FrameFeatures song() {
 TEST(JawVoicing, EnvelopesRiseWithTheSungNoteAndIgnoreSilenceAndQuietPitch) {
   const JawVoicing v = jaw_voicing(song());
   ASSERT_EQ(v.loud.size(), kFrames);
-  ASSERT_EQ(v.sung.size(), kFrames);
-  for (std::size_t k = 0; k < 10; ++k) EXPECT_LT(v.loud[k] + v.sung[k], 0.01f) << k;
-  for (std::size_t k = 36; k < 84; ++k) EXPECT_GT(std::min(v.loud[k], v.sung[k]), 0.99f) << k;
-  for (std::size_t k = 110; k < 129; ++k) EXPECT_LT(v.loud[k] + v.sung[k], 0.01f) << k;
+  ASSERT_EQ(v.floor.size(), kFrames);
+  EXPECT_EQ(v.live, 0.0);  // no voice features
+  const auto sung = [&](std::size_t k) { return v.floor[k] / static_cast<float>(JawVoicingConfig{}.open_fraction); };
+  for (std::size_t k = 0; k < 10; ++k) EXPECT_LT(v.loud[k] + sung(k), 0.01f) << k;
+  for (std::size_t k = 36; k < 84; ++k) EXPECT_GT(std::min(v.loud[k], sung(k)), 0.99f) << k;
+  for (std::size_t k = 110; k < 129; ++k) EXPECT_LT(v.loud[k] + sung(k), 0.01f) << k;
   for (std::size_t k = 156; k < kFrames; ++k) {
     EXPECT_GT(v.loud[k], 0.99f) << k;
-    EXPECT_LT(v.sung[k], 0.01f) << k;
+    EXPECT_LT(sung(k), 0.01f) << k;
   }
   // opens a little before the note (the backward pass) and closes a little after it
-  EXPECT_GT(v.sung[28], 0.05f);
-  EXPECT_GT(v.sung[92], 0.05f);
+  EXPECT_GT(sung(28), 0.05f);
+  EXPECT_GT(sung(92), 0.05f);
   for (std::size_t k = 0; k < kFrames; ++k) {
-    EXPECT_GE(std::min(v.loud[k], v.sung[k]), 0.0f);
-    EXPECT_LE(std::max(v.loud[k], v.sung[k]), 1.0f);
+    EXPECT_GE(std::min(v.loud[k], sung(k)), 0.0f);
+    EXPECT_LE(std::max(v.loud[k], sung(k)), 1.0f + 1e-6f);
   }
 }
 
@@ -72,9 +76,68 @@ TEST(JawVoicing, AllSilenceGivesNoEnvelopeAndAWrongLengthIsAnError) {
   FrameFeatures f = song();
   for (auto& l : f.loudness_dbfs) l = -120.0f;
   const JawVoicing v = jaw_voicing(f);
-  for (std::size_t k = 0; k < kFrames; ++k) EXPECT_EQ(v.loud[k] + v.sung[k], 0.0f);
+  for (std::size_t k = 0; k < kFrames; ++k) EXPECT_EQ(v.loud[k] + v.floor[k], 0.0f);
   MotionSequence m = MotionSequence::zeros(kFrames - 1, 0, 30.0f, "t2s-head-v1");
   EXPECT_THROW(apply_jaw_voicing(m, jaw_voicing(song()), 0.08), UserError);
+}
+
+// 10 s at 30 fps under a band: the band alone plays level notes (330 Hz, -20 dB) for 0-3 s and
+// 7-10 s; 3-7 s a live voice sings over it, a syllable every 0.5 s on the notes 220, 247, 262, 247
+// Hz with a 5.5 Hz, +-0.4 semitone vibrato, the syllable's last 0.1 s 8 dB down. `level` keeps
+// each note flat instead, as Festival sings. The voice's estimate keeps the band 20 dB down
+// (`band_db` -40 for it, -20 for the mix).
+FrameFeatures under_a_band(bool level, float band_db) {
+  FrameFeatures f;
+  f.fps = 30.0;
+  f.mel_bands = 1;
+  const double notes[4] = {220.0, 247.0, 262.0, 247.0};
+  for (std::size_t k = 0; k < 300; ++k) {
+    const double t = static_cast<double>(k) / 30.0;
+    const bool voice = t >= 3.0 && t < 7.0;
+    const double vibrato = level ? 0.0 : 0.4 * std::sin(2.0 * M_PI * 5.5 * t);
+    const double note = notes[static_cast<int>((t - 3.0) / 0.5) % 4];
+    f.f0_hz.push_back(voice ? static_cast<float>(note * std::pow(2.0, vibrato / 12.0)) : 330.0f);
+    f.voicing.push_back(0.9f);
+    f.loudness_dbfs.push_back(!voice ? band_db : std::fmod(t - 3.0, 0.5) >= 0.4 ? -28.0f : -20.0f);
+    f.onset_strength.push_back(0.0f);
+    f.log_mel.push_back(0.0f);
+  }
+  return f;
+}
+
+TEST(JawVoicing, ALiveVoiceShutsTheJawOnTheBandsLevelNotesAndArticulatesItsSyllables) {
+  const FrameFeatures song = under_a_band(false, -20.0f), voice = under_a_band(false, -40.0f);
+  const JawVoicing v = jaw_voicing(song, &voice);
+  EXPECT_GT(v.liveliness, JawVoicingConfig{}.live.live_st);
+  EXPECT_EQ(v.live, 1.0);
+  // Without the voice's features the band and the voice look alike: the jaw may open throughout.
+  const JawVoicing blind = jaw_voicing(song);
+  for (std::size_t k : {30, 60, 250}) EXPECT_GT(blind.floor[k], 0.7f) << k;
+  // With them, the band's stretches shut (but for the half second around the voice) ...
+  for (std::size_t k = 0; k < 75; ++k) EXPECT_LT(v.loud[k] + v.floor[k], 0.02f) << k;
+  for (std::size_t k = 230; k < 300; ++k) EXPECT_LT(v.loud[k] + v.floor[k], 0.02f) << k;
+  // ... and inside the sung stretch the floor rises with each syllable and falls between them.
+  float top = 0.0f, low = 1.0f;
+  for (std::size_t k = 100; k < 200; ++k) top = std::max(top, v.floor[k]), low = std::min(low, v.floor[k]);
+  EXPECT_GT(top, 0.95f);
+  EXPECT_LT(low, 0.8f);
+  EXPECT_GT(low, 0.3f);
+  MotionSequence m = MotionSequence::zeros(300, 0, 30.0f, "t2s-head-v1");
+  apply_jaw_voicing(m, v, /*mean_opening=*/0.08);
+  for (std::size_t k = 100; k < 200; ++k) EXPECT_GT(m.jaw_pose[k * 3], 0.3f * 0.08f) << k;
+  for (std::size_t k = 0; k < 75; ++k) EXPECT_LT(m.jaw_pose[k * 3], 1e-3f) << k;
+}
+
+TEST(JawVoicing, ALevelVoiceGetsTheStageAsWithoutItsFeatures) {
+  const FrameFeatures song = under_a_band(true, -20.0f), voice = under_a_band(true, -40.0f);
+  const JawVoicing v = jaw_voicing(song, &voice), blind = jaw_voicing(song);
+  EXPECT_LT(v.liveliness, JawVoicingConfig{}.live.level_st);
+  EXPECT_EQ(v.live, 0.0);
+  EXPECT_EQ(v.loud, blind.loud);
+  EXPECT_EQ(v.floor, blind.floor);
+  FrameFeatures shorter = voice;
+  shorter.f0_hz.pop_back();
+  EXPECT_THROW(jaw_voicing(song, &shorter), UserError);
 }
 
 }  // namespace

@@ -154,9 +154,9 @@ std::string srt_of(const std::string& table) {
 }
 
 // One sample says little, so three seeds' mean is asserted, against issue 18's 0.8. The shipped model
-// (the eighth retrain, on annotator-3 subtitles) scores 0.875 on each seed; the one before it 0.636 with
-// annotator 2, whose onset search let a brow raise letting go start a lowering seconds early
-// (docs/MODEL.md).
+// (the eleventh retrain) scores 0.875 on each seed with the live-voice jaw stage, 0.958 without it: two
+// of the asked singing smiles lie in fishin's instrumental stretches, where the stage now shuts the
+// jaw, so they come out closed-lipped (docs/MODEL.md, "The jaw under a band").
 TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   const fs::path dir = test::scratch_dir("subtitle-round-trip");

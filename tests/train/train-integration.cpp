@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -166,6 +167,50 @@ TEST_F(Train, ACosineScheduleLowersTheRateAndIsKeptByTheCheckpoint) {
                            " --train-steps 30 --batch-size 4 --window 32 --seed 3 --lr-schedule cosine --lr-final 0.2 --resume");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("lr_final"), std::string::npos) << r.output;
+}
+
+std::map<int, double> heldout_losses(const fs::path& metrics) {
+  std::map<int, double> out;
+  std::ifstream in(metrics);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    if (j.contains("heldout_x0")) out[j["step"].get<int>()] = j["heldout_x0"].get<double>();
+  }
+  return out;
+}
+
+// --init-from: a new run from the reference run's weights (its held-out loss before any update is the
+// reference's last one; it counts its own steps); --own-intensity-share changes the loss, is kept by
+// the checkpoint and refused on resume when it differs; the mismatches are user errors.
+TEST_F(Train, InitFromStartsANewRunFromAModelsWeightsAndTheOwnShareWeighsTheLoss) {
+  const std::string ckpt = checkpoint_path(run).string();
+  const std::string args = " --train-steps 4 --batch-size 4 --window 32 --checkpoint-every 4 --log-every 4 --eval-windows 8 --seed 3";
+  const fs::path half = test::scratch_dir("train-init-half"), most = test::scratch_dir("train-init-most");
+  auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + half.string() + args + " --init-from " + ckpt);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto reference = heldout_losses(run / "metrics.jsonl");
+  const auto started = heldout_losses(half / "metrics.jsonl");
+  ASSERT_TRUE(started.count(0));
+  EXPECT_NEAR(started.at(0), reference.rbegin()->second, 1e-6 * reference.rbegin()->second);
+  EXPECT_LT(started.at(0), reference.begin()->second);  // not a fresh model's
+  EXPECT_EQ(Generator::load(checkpoint_path(half)).trained_steps(), 4);
+
+  r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + most.string() + args + " --init-from " + ckpt +
+                           " --own-intensity-share 0.9");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(test::step_losses(most / "metrics.jsonl").at(1), test::step_losses(half / "metrics.jsonl").at(1));
+  r = test::run_think2sing("-q train " + data.string() + " -o " + most.string() +
+                           " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("own_intensity_share"), std::string::npos) << r.output;
+
+  r = test::run_think2sing("-q train " + data.string() + " -o " + half.string() + args + " --init-from " + ckpt + " --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = test::run_think2sing("-q train " + data.string() + " -o " + test::scratch_dir("train-init-variant").string() + args +
+                           " --init-from " + ckpt + " --variant direct-flame");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not small direct-flame"), std::string::npos) << r.output;
 }
 
 TEST_F(Train, TheGeneratorLoadsTheCheckpointAndMakesMotion) {

@@ -35,6 +35,10 @@ struct AnalysisOptions {
   // makes a pitch the tracker calls sung (Analysis.NoiseGivesNoSungLinesAndNoCrash fails).
   std::filesystem::path vocals;
   bool separate_vocals = false;
+  // When the features come from the mix (neither of the above): also estimate the voice's own
+  // features (vocal separation, in the same decode) into Analysis::voice, for the jaw stage's
+  // live-voice gate (motion/jaw-voicing.h). About 4x the cost of the analysis alone.
+  bool voice_features = false;
   std::optional<AsrConfig> asr;                // used when no lyrics are given
   std::optional<DescriptorThresholds> thresholds;  // global thresholds; default: this singer's lines
   double untexted_gap_s = 0.35;                // untexted units: phrases closer than this are joined
@@ -67,6 +71,13 @@ struct Analysis {
   std::vector<Phrase> phrases;       // detected vocal activity
   std::vector<HopFeature> hops;      // 10 ms detector outputs
   FrameFeatures frames;              // at options.fps
+  // The vocal estimate's features when `frames` are the mix's and voice_features was asked for;
+  // empty otherwise. voice_frames() gives whichever features are the voice's, or null.
+  FrameFeatures voice;
+  const FrameFeatures* voice_frames() const {
+    if (vocals_source != "mix") return &frames;
+    return voice.frames() > 0 ? &voice : nullptr;
+  }
 };
 
 // A vocal stem may differ from the mix by this much (seconds; it is cut or padded with silence

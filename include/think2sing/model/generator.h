@@ -51,6 +51,10 @@ struct GenerateOptions {
   // The jaw closes in the song's quiet frames and stays open through sung notes (motion/jaw-voicing.h);
   // false leaves the jaw as Intensity2Motion made it (`--free-jaw`).
   bool jaw_follows_voice = true;
+  // The voice's own features on the song's frames (Analysis::voice_frames(): a stem or the vocal
+  // estimate), for the jaw stage's live-voice gate; null = none (the stage as for a level voice).
+  // Not owned: it must outlive generate().
+  const FrameFeatures* voice = nullptr;
   // The song's beats (seconds, the mix's beat tracker: Analysis::beats): an arch-3 model reads
   // their phase (model/model-inputs.h); empty = no pulse (those channels zero). Earlier models ignore it.
   std::vector<double> beats = {};

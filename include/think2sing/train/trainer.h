@@ -37,6 +37,14 @@ struct TrainOptions {
   int eval_every = 0;       // held-out x0 loss every N steps (0 = at checkpoints)
   int eval_windows = 32;
   bool resume = false;
+  // A new run (step 0, a fresh optimizer) that starts from the weights of this checkpoint (of
+  // `think2sing train`, or a released model): its configuration, normalisation and vocabulary are
+  // kept, so it must be of the same variant. For fine-tuning; not with `resume`.
+  std::filesystem::path init_from;
+  // Arch-2 intensity models: the share of the Intensity2Motion terms taken through the denoiser's
+  // own intensities (the semantic gradient, which trains the denoiser on the motion itself); the
+  // rest through the GT intensities (which keeps Intensity2Motion right on them: the oracle).
+  double own_intensity_share = 0.5;
   std::uint64_t seed = 0;
   // "auto" (CUDA when this libtorch has it and a GPU is present), "cpu", "cuda[:N]". Batches are
   // built and every random tensor is drawn on the CPU, then moved: the draws do not depend on it.
