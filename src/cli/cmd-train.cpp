@@ -71,6 +71,9 @@ void add_train_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--own-intensity-share", t.own_intensity_share,
                   "Share of the Intensity2Motion loss taken through the denoiser's own intensities (the rest through GT's)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--jaw-weight", t.jaw_weight,
+                  "Weight of the jaw opening in the Intensity2Motion loss (1 = like each expression coefficient)")
+      ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--audio-encoder", o->audio_encoder,
                   "Pretrained TorchScript audio encoder, frozen: [B, L, 84] -> [B, L, C] (default: trained with the model)")
       ->check(CLI::ExistingFile);

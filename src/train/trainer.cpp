@@ -132,6 +132,14 @@ std::array<torch::Tensor, 3> motion_terms(const torch::Tensor& pred, const torch
   return {torch::mse_loss(pred, gt), torch::mse_loss(d1(pred), d1(gt)), torch::mse_loss(d1(d1(pred)), d1(d1(gt)))};
 }
 
+// motion_terms with channel c of the last dimension weighted by weight[c] (a mean over the weights).
+std::array<torch::Tensor, 3> weighted_terms(const torch::Tensor& pred, const torch::Tensor& gt, const torch::Tensor& weight) {
+  auto d1 = [](const torch::Tensor& y) { return y.narrow(1, 1, y.size(1) - 1) - y.narrow(1, 0, y.size(1) - 1); };
+  const auto norm = weight.mean();
+  auto term = [&](const torch::Tensor& a, const torch::Tensor& b) { return ((a - b).pow(2) * weight).mean() / norm; };
+  return {term(pred, gt), term(d1(pred), d1(gt)), term(d1(d1(pred)), d1(d1(gt)))};
+}
+
 std::array<torch::Tensor, 3> grouped_terms(const torch::Tensor& pred, const torch::Tensor& gt,
                                            const std::vector<std::pair<int64_t, int64_t>>& groups) {
   std::array<torch::Tensor, 3> sum;
@@ -293,6 +301,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
                                {"lr", opt.lr}, {"window", opt.window}, {"seed", opt.seed}};
   if (world > 1) train_json["world_size"] = world;  // absent = 1 (checkpoints of one process)
   if (opt.own_intensity_share != 0.5) train_json["own_intensity_share"] = opt.own_intensity_share;  // absent = 0.5
+  if (opt.jaw_weight != 1.0) train_json["jaw_weight"] = opt.jaw_weight;  // absent = 1
   if (opt.lr_schedule != "constant") {  // absent = constant (checkpoints before the schedules)
     train_json["lr_schedule"] = opt.lr_schedule;
     train_json["lr_final"] = opt.lr_final;
@@ -335,6 +344,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
         if (k == "audio_encoder" || k == "text_encoder") return "none";
         if (k == "lr_schedule") return "constant";
         if (k == "own_intensity_share") return 0.5;
+        if (k == "jaw_weight") return 1.0;
         return nullptr;
       };
       auto stored = [&](const std::string& k) -> nlohmann::json {
@@ -537,12 +547,18 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     auto loss = lambda[0] * terms[0] + lambda[1] * terms[1] + lambda[2] * terms[2];
     if (config.uses_intensity()) {
       auto m_hat = net->i2m->forward(b.intensity, b.range);  // GT intensities -> [B, L, E + 3]
-      i2m_terms = motion_terms(m_hat, b.motion);
+      // the jaw's opening (the first jaw channel) weighted by --jaw-weight (1: every channel alike)
+      auto channel_weight = torch::ones({m_hat.size(2)}, m_hat.options());
+      channel_weight.narrow(0, m_hat.size(2) - 3, 1).fill_(opt.jaw_weight);
+      auto terms_of = [&](const torch::Tensor& p) {
+        return opt.jaw_weight == 1.0 ? motion_terms(p, b.motion) : weighted_terms(p, b.motion, channel_weight);
+      };
+      i2m_terms = terms_of(m_hat);
       if (config.arch >= 2) {
         // and on the denoiser's own intensities, with the gradient flowing back into the denoiser: the
         // semantic gradient that makes the predicted intensities ones that map to the right motion
         auto m_pred = net->i2m->forward(x0_hat.narrow(2, kNeckDims, config.intensity_dims()));
-        auto pred_terms = motion_terms(m_pred, b.motion);
+        auto pred_terms = terms_of(m_pred);
         const double own = opt.own_intensity_share;
         for (int k = 0; k < 3; ++k) i2m_terms[k] = (1.0 - own) * i2m_terms[k] + own * pred_terms[k];
       }

@@ -45,6 +45,9 @@ struct TrainOptions {
   // own intensities (the semantic gradient, which trains the denoiser on the motion itself); the
   // rest through the GT intensities (which keeps Intensity2Motion right on them: the oracle).
   double own_intensity_share = 0.5;
+  // Intensity models: the weight of the jaw's opening in the Intensity2Motion terms, against 1 for
+  // each expression coefficient and the jaw's other two axes (the opening moves the lips most: LVE).
+  double jaw_weight = 1.0;
   std::uint64_t seed = 0;
   // "auto" (CUDA when this libtorch has it and a GPU is present), "cpu", "cuda[:N]". Batches are
   // built and every random tensor is drawn on the CPU, then moved: the draws do not depend on it.
