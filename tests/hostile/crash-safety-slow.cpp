@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <iostream>
@@ -96,11 +97,16 @@ std::string song_args() {
 TEST(CrashSafety, AnimateKilledAtRandomPointsLeavesCompleteOrAbsentOutputs) {
   const fs::path dir = test::scratch_dir("crash-animate");
   const std::string common = "--threads 1 -q animate " + song_args() + " --no-video -o ";
-  const double full = timed_run(common + (dir / "reference").string(), dir / "reference.log");
-  ASSERT_GT(full, 0.0) << test::read_file(dir / "reference.log");
+  // The shorter of two uninterrupted runs: under ctest -j2 one run can take much longer than the next,
+  // and a kill delay past a faster run's end kills nothing.
+  const double first = timed_run(common + (dir / "reference").string(), dir / "reference.log");
+  ASSERT_GT(first, 0.0) << test::read_file(dir / "reference.log");
+  const double second = timed_run(common + (dir / "reference-again").string(), dir / "reference.log");
+  ASSERT_GT(second, 0.0) << test::read_file(dir / "reference.log");
+  const double full = std::min(first, second);
   const auto reference = test::files_under(dir / "reference");
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> when(0.05 * full, full);
+  std::uniform_real_distribution<double> when(0.05 * full, 0.8 * full);  // a run may be faster still
   int killed = 0, temps_seen = 0;
   for (int k = 0; k < kKills; ++k) {
     const fs::path out = dir / ("run" + std::to_string(k));
