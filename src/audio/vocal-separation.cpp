@@ -36,16 +36,32 @@ float soft_mask(float keep, float other) {
   return k / (k + o + 1e-20f);
 }
 
-// Median of `x` over a centred window of `width` (odd), edges repeating the end values.
+// Median of `x` over a centred window of `width` (odd), edges repeating the end values. The window
+// is kept sorted as it slides (one value out, one in: a binary search and a short move each), which
+// gives the same medians as sorting every window, several times faster.
 void median_filter(const float* x, std::size_t n, std::size_t stride, int width, float* out, std::size_t out_stride,
                    std::vector<float>& scratch) {
+  if (n == 0) return;
   const int half = width / 2;
-  scratch.resize(width);
   const auto last = static_cast<std::ptrdiff_t>(n) - 1;
-  for (std::ptrdiff_t i = 0; i <= last; ++i) {
-    for (int k = -half; k <= half; ++k) scratch[k + half] = x[std::clamp<std::ptrdiff_t>(i + k, 0, last) * stride];
-    std::nth_element(scratch.begin(), scratch.begin() + half, scratch.end());
+  auto at = [&](std::ptrdiff_t i) { return x[std::clamp<std::ptrdiff_t>(i, 0, last) * stride]; };
+  scratch.resize(width);
+  for (int k = -half; k <= half; ++k) scratch[k + half] = at(k);
+  std::sort(scratch.begin(), scratch.end());
+  for (std::ptrdiff_t i = 0;; ++i) {
     out[i * out_stride] = scratch[half];
+    if (i == last) break;
+    // slide: at(i - half) leaves, at(i + half + 1) enters
+    const float leaving = at(i - half), entering = at(i + half + 1);
+    auto gone = std::lower_bound(scratch.begin(), scratch.end(), leaving);
+    auto place = std::lower_bound(scratch.begin(), scratch.end(), entering);
+    if (place > gone) {
+      std::move(gone + 1, place, gone);  // close the gap, then the new value goes just before `place`
+      *(place - 1) = entering;
+    } else {
+      std::move_backward(place, gone, gone + 1);
+      *place = entering;
+    }
   }
 }
 
