@@ -49,7 +49,7 @@ struct JawVoicingConfig {
 // Per motion frame, each [T], smoothed forwards and backwards:
 struct JawVoicing {
   std::vector<float> loud;   // in [0, 1]: the frame is loud (someone may sing): the jaw may open
-  std::vector<float> floor;  // in [0, 1.x]: the jaw opens at least this x the corpus's mean opening
+  std::vector<float> floor;  // the jaw opens at least floor x the corpus's mean opening (at most the larger open_fraction)
   double liveliness = 0.0;   // of the voice's features (audio/live-voice.h); 0 without them
   double live = 0.0;         // live_weight(liveliness): how far the live-voice gate applied
 };
