@@ -74,6 +74,9 @@ void add_train_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--jaw-weight", t.jaw_weight,
                   "Weight of the jaw opening in the Intensity2Motion loss (1 = like each expression coefficient)")
       ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--lip-weight", t.lip_weight,
+                  "Weight of the lips' error through the head model in the Intensity2Motion loss (0 = none)")
+      ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--audio-encoder", o->audio_encoder,
                   "Pretrained TorchScript audio encoder, frozen: [B, L, 84] -> [B, L, C] (default: trained with the model)")
       ->check(CLI::ExistingFile);

@@ -15,6 +15,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/head/head-model.h"
 #include "think2sing/annotate/vocabulary.h"
 #include "think2sing/model/checkpoint-file.h"
 #include "think2sing/report/svg-chart.h"
@@ -149,6 +150,38 @@ std::array<torch::Tensor, 3> grouped_terms(const torch::Tensor& pred, const torc
   }
   for (auto& x : sum) x = x / static_cast<double>(groups.size());
   return sum;
+}
+
+// The lip vertices' displacement per unit of each normalised motion channel (expression, then the
+// jaw's axis-angle), linearised at the training split's mean motion by central differences through
+// the head model: [E + 3, 3 * lips], metres. (The expressions are linear; the jaw is a rotation.)
+torch::Tensor lip_jacobian(const HeadModel& head, const NormStats& stats, int E) {
+  const std::vector<int>& lips = head.region(HeadRegion::kLips);
+  const auto L = static_cast<int64_t>(lips.size());
+  std::vector<float> expression(stats.motion_mean.begin(), stats.motion_mean.begin() + E);
+  HeadPose pose;
+  for (int j = 0; j < 3; ++j) pose.jaw[j] = stats.motion_mean[E + j];
+  std::vector<float> plus(head.num_vertices() * 3), minus(head.num_vertices() * 3);
+  auto J = torch::zeros({E + 3, 3 * L});
+  auto ja = J.accessor<float, 2>();
+  for (int d = 0; d < E + 3; ++d) {
+    const float h = 0.5f * std::max(stats.motion_std[d], 1e-4f);
+    auto evaluate = [&](float delta, std::vector<float>& out) {
+      std::vector<float> e = expression;
+      HeadPose p = pose;
+      if (d < E) e[d] += delta;
+      else p.jaw[d - E] += delta;
+      head.vertices(p, e.data(), e.size(), nullptr, 0, out.data());
+    };
+    evaluate(h, plus);
+    evaluate(-h, minus);
+    for (int64_t v = 0; v < L; ++v)
+      for (int c = 0; c < 3; ++c) {
+        const auto i = static_cast<std::size_t>(lips[v]) * 3 + c;
+        ja[d][v * 3 + c] = (plus[i] - minus[i]) / (2.0f * h) * stats.motion_std[d];
+      }
+  }
+  return J;
 }
 
 // Gradient-guided adaptive weights (VQGAN-style anchor rule): g_k = ||dL_k/dW|| on the parameters W
@@ -302,6 +335,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   if (world > 1) train_json["world_size"] = world;  // absent = 1 (checkpoints of one process)
   if (opt.own_intensity_share != 0.5) train_json["own_intensity_share"] = opt.own_intensity_share;  // absent = 0.5
   if (opt.jaw_weight != 1.0) train_json["jaw_weight"] = opt.jaw_weight;  // absent = 1
+  if (opt.lip_weight != 0.0) train_json["lip_weight"] = opt.lip_weight;  // absent = 0
   if (opt.lr_schedule != "constant") {  // absent = constant (checkpoints before the schedules)
     train_json["lr_schedule"] = opt.lr_schedule;
     train_json["lr_final"] = opt.lr_final;
@@ -345,6 +379,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
         if (k == "lr_schedule") return "constant";
         if (k == "own_intensity_share") return 0.5;
         if (k == "jaw_weight") return 1.0;
+        if (k == "lip_weight") return 0.0;
         return nullptr;
       };
       auto stored = [&](const std::string& k) -> nlohmann::json {
@@ -438,6 +473,9 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
 
   torch::manual_seed(step_seed(opt.seed, -1));
   model::GeneratorNet net(config, tokenizer.num_ids(), plugged);
+  torch::Tensor lips;  // [E + 3, 3 * lips] for --lip-weight
+  if (opt.lip_weight > 0.0 && config.uses_intensity() && config.arch >= 2)
+    lips = lip_jacobian(*load_head_model(config.head_model), stats, config.num_expressions).to(device);
   model::move_to(net, device);
   model::DiffusionSchedule schedule(config);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(opt.lr));
@@ -559,6 +597,11 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
         // semantic gradient that makes the predicted intensities ones that map to the right motion
         auto m_pred = net->i2m->forward(x0_hat.narrow(2, kNeckDims, config.intensity_dims()));
         auto pred_terms = terms_of(m_pred);
+        if (lips.defined()) {
+          // the lips' error through the head model, against the GT lips' spread around the mean pose
+          const auto scale = b.motion.matmul(lips).pow(2).mean().detach().clamp_min(1e-12);
+          pred_terms[0] = pred_terms[0] + opt.lip_weight * (m_pred - b.motion).matmul(lips).pow(2).mean() / scale;
+        }
         const double own = opt.own_intensity_share;
         for (int k = 0; k < 3; ++k) i2m_terms[k] = (1.0 - own) * i2m_terms[k] + own * pred_terms[k];
       }

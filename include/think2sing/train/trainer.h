@@ -48,6 +48,10 @@ struct TrainOptions {
   // Intensity models: the weight of the jaw's opening in the Intensity2Motion terms, against 1 for
   // each expression coefficient and the jaw's other two axes (the opening moves the lips most: LVE).
   double jaw_weight = 1.0;
+  // Arch-2 intensity models: add this x the lips' squared error through the head model (the motion of
+  // the denoiser's own intensities, linearised at the mean pose; relative to the GT lips' spread) to the
+  // Intensity2Motion reconstruction term. 0 = none.
+  double lip_weight = 0.0;
   std::uint64_t seed = 0;
   // "auto" (CUDA when this libtorch has it and a GPU is present), "cpu", "cuda[:N]". Batches are
   // built and every random tensor is drawn on the CPU, then moved: the draws do not depend on it.
