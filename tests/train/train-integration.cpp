@@ -181,8 +181,8 @@ std::map<int, double> heldout_losses(const fs::path& metrics) {
 }
 
 // --init-from: a new run from the reference run's weights (its held-out loss before any update is the
-// reference's last one; it counts its own steps); --own-intensity-share and --jaw-weight change the
-// loss, are kept by the checkpoint and refused on resume when they differ; the mismatches are user errors.
+// reference's last one; it counts its own steps); --own-intensity-share, --jaw-weight and --lip-weight
+// change the loss, are kept by the checkpoint and refused on resume when they differ; the mismatches are user errors.
 TEST_F(Train, InitFromStartsANewRunFromAModelsWeightsAndTheOwnShareWeighsTheLoss) {
   const std::string ckpt = checkpoint_path(run).string();
   const std::string args = " --train-steps 4 --batch-size 4 --window 32 --checkpoint-every 4 --log-every 4 --eval-windows 8 --seed 3";
@@ -213,6 +213,15 @@ TEST_F(Train, InitFromStartsANewRunFromAModelsWeightsAndTheOwnShareWeighsTheLoss
                            " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("jaw_weight"), std::string::npos) << r.output;
+  const fs::path lip = test::scratch_dir("train-init-lip");
+  r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + lip.string() + args + " --init-from " + ckpt +
+                           " --lip-weight 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GT(test::step_losses(lip / "metrics.jsonl").at(1), test::step_losses(half / "metrics.jsonl").at(1));
+  r = test::run_think2sing("-q train " + data.string() + " -o " + lip.string() +
+                           " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("lip_weight"), std::string::npos) << r.output;
 
   r = test::run_think2sing("-q train " + data.string() + " -o " + half.string() + args + " --init-from " + ckpt + " --resume");
   EXPECT_EQ(r.exit_code, 2) << r.output;
