@@ -372,7 +372,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
     try {
       const auto& ht = h.at("train");
       // values a checkpoint (and train_json) may lack: world_size (1), the plugged encoders (none),
-      // the schedule (constant), the own-intensity share (0.5)
+      // the schedule (constant), the own-intensity share (0.5), the jaw weight (1), the lip weight (0)
       auto absent = [](const std::string& k) -> nlohmann::json {
         if (k == "world_size") return 1;
         if (k == "audio_encoder" || k == "text_encoder") return "none";
