@@ -36,8 +36,8 @@ struct Envelopes {
 };
 
 // loud: within below_peak_db of the song's 95th-percentile loudness; sung: loud and pitched, by
-// pitch confidence. Empty when the song is digital silence throughout.
-Envelopes envelopes(const FrameFeatures& f, double release_s, const JawVoicingConfig& config) {
+// pitch confidence; unsmoothed. Empty when the song is digital silence throughout.
+Envelopes raw_envelopes(const FrameFeatures& f, const JawVoicingConfig& config) {
   const std::size_t T = f.frames();
   std::vector<double> levels;
   for (std::size_t k = 0; k < T; ++k)
@@ -50,7 +50,12 @@ Envelopes envelopes(const FrameFeatures& f, double release_s, const JawVoicingCo
     e.loud[k] = 1.0f;
     if (f.f0_hz[k] > 0.0f) e.sung[k] = std::clamp(f.voicing[k], 0.0f, 1.0f);
   }
-  const double fps = f.fps > 0 ? f.fps : kDefaultMotionFps;
+  return e;
+}
+
+// The raw envelopes smoothed with release_s.
+Envelopes smoothed(Envelopes e, double fps, double release_s, const JawVoicingConfig& config) {
+  if (fps <= 0) fps = kDefaultMotionFps;
   smooth(e.loud, fps, config.attack_s, release_s, config.gain);
   smooth(e.sung, fps, config.attack_s, release_s, config.gain);
   return e;
@@ -82,8 +87,9 @@ JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const
     throw UserError("jaw voicing: the voice's features have " + std::to_string(voice->frames()) + " frames, the song's " +
                     std::to_string(T));
   JawVoicing out{std::vector<float>(T, 0.0f), std::vector<float>(T, 0.0f)};
-  const Envelopes level = envelopes(f, config.release_s, config);
-  if (level.loud.empty()) return out;  // digital silence throughout: nobody sings
+  const Envelopes raw = raw_envelopes(f, config);
+  if (raw.loud.empty()) return out;  // digital silence throughout: nobody sings
+  const Envelopes level = smoothed(raw, f.fps, config.release_s, config);
   if (voice) {
     out.liveliness = pitch_liveliness(*voice, config.live);
     out.live = live_weight(out.liveliness, config.live);
@@ -93,7 +99,7 @@ JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const
     for (std::size_t k = 0; k < T; ++k) out.floor[k] = static_cast<float>(config.open_fraction * level.sung[k]);
     return out;
   }
-  const Envelopes live = envelopes(f, config.live_release_s, config);
+  const Envelopes live = smoothed(raw, f.fps, config.live_release_s, config);
   std::vector<float> gate = pitch_moving_share(*voice, config.live);
   for (float& g : gate) g = static_cast<float>(std::min(1.0, g / config.moving_full));
   smooth(gate, voice->fps, config.attack_s, config.live_release_s, 1.0);

@@ -22,16 +22,19 @@ inline std::filesystem::path train_dataset() {
   return root / "data";
 }
 
-// step -> training loss of every step record of a metrics.jsonl
-inline std::map<int, double> step_losses(const std::filesystem::path& metrics) {
+// step -> the value of `key` in every record of a metrics.jsonl that has it
+inline std::map<int, double> metric_by_step(const std::filesystem::path& metrics, const std::string& key) {
   std::map<int, double> out;
   std::ifstream in(metrics);
   std::string line;
   while (std::getline(in, line)) {
     auto j = nlohmann::json::parse(line);
-    if (j.contains("loss")) out[j["step"].get<int>()] = j["loss"].get<double>();
+    if (j.contains(key)) out[j["step"].get<int>()] = j[key].get<double>();
   }
   return out;
 }
+
+// step -> training loss of every step record of a metrics.jsonl
+inline std::map<int, double> step_losses(const std::filesystem::path& metrics) { return metric_by_step(metrics, "loss"); }
 
 }  // namespace t2s::test

@@ -169,59 +169,39 @@ TEST_F(Train, ACosineScheduleLowersTheRateAndIsKeptByTheCheckpoint) {
   EXPECT_NE(r.output.find("lr_final"), std::string::npos) << r.output;
 }
 
-std::map<int, double> heldout_losses(const fs::path& metrics) {
-  std::map<int, double> out;
-  std::ifstream in(metrics);
-  std::string line;
-  while (std::getline(in, line)) {
-    auto j = nlohmann::json::parse(line);
-    if (j.contains("heldout_x0")) out[j["step"].get<int>()] = j["heldout_x0"].get<double>();
-  }
-  return out;
-}
-
 // --init-from: a new run from the reference run's weights (its held-out loss before any update is the
 // reference's last one; it counts its own steps); --own-intensity-share, --jaw-weight and --lip-weight
 // change the loss, are kept by the checkpoint and refused on resume when they differ; the mismatches are user errors.
 TEST_F(Train, InitFromStartsANewRunFromAModelsWeightsAndTheOwnShareWeighsTheLoss) {
   const std::string ckpt = checkpoint_path(run).string();
   const std::string args = " --train-steps 4 --batch-size 4 --window 32 --checkpoint-every 4 --log-every 4 --eval-windows 8 --seed 3";
-  const fs::path half = test::scratch_dir("train-init-half"), most = test::scratch_dir("train-init-most");
+  const fs::path half = test::scratch_dir("train-init-half");
   auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + half.string() + args + " --init-from " + ckpt);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto reference = heldout_losses(run / "metrics.jsonl");
-  const auto started = heldout_losses(half / "metrics.jsonl");
+  const auto reference = test::metric_by_step(run / "metrics.jsonl", "heldout_x0");
+  const auto started = test::metric_by_step(half / "metrics.jsonl", "heldout_x0");
   ASSERT_TRUE(started.count(0));
   EXPECT_NEAR(started.at(0), reference.rbegin()->second, 1e-6 * reference.rbegin()->second);
   EXPECT_LT(started.at(0), reference.begin()->second);  // not a fresh model's
   EXPECT_EQ(Generator::load(checkpoint_path(half)).trained_steps(), 4);
 
-  r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + most.string() + args + " --init-from " + ckpt +
-                           " --own-intensity-share 0.9");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(test::step_losses(most / "metrics.jsonl").at(1), test::step_losses(half / "metrics.jsonl").at(1));
-  r = test::run_think2sing("-q train " + data.string() + " -o " + most.string() +
-                           " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("own_intensity_share"), std::string::npos) << r.output;
-  const fs::path jaw = test::scratch_dir("train-init-jaw");
-  r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + jaw.string() + args + " --init-from " + ckpt +
-                           " --jaw-weight 10");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(test::step_losses(jaw / "metrics.jsonl").at(1), test::step_losses(half / "metrics.jsonl").at(1));
-  r = test::run_think2sing("-q train " + data.string() + " -o " + jaw.string() +
-                           " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("jaw_weight"), std::string::npos) << r.output;
-  const fs::path lip = test::scratch_dir("train-init-lip");
-  r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + lip.string() + args + " --init-from " + ckpt +
-                           " --lip-weight 1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_GT(test::step_losses(lip / "metrics.jsonl").at(1), test::step_losses(half / "metrics.jsonl").at(1));
-  r = test::run_think2sing("-q train " + data.string() + " -o " + lip.string() +
-                           " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("lip_weight"), std::string::npos) << r.output;
+  // A fine-tune with `flag`: its first loss (against `half`'s, by the caller), and its checkpoint refused
+  // by a resume without the flag, naming `key`.
+  const double first = test::step_losses(half / "metrics.jsonl").at(1);
+  auto fine_tune = [&](const std::string& name, const std::string& flag, const std::string& key) {
+    const fs::path dir = test::scratch_dir("train-init-" + name);
+    auto run_r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + dir.string() + args +
+                                      " --init-from " + ckpt + " " + flag);
+    EXPECT_EQ(run_r.exit_code, 0) << run_r.output;
+    auto resume_r = test::run_think2sing("-q train " + data.string() + " -o " + dir.string() +
+                                         " --train-steps 8 --batch-size 4 --window 32 --seed 3 --resume");
+    EXPECT_EQ(resume_r.exit_code, 2) << resume_r.output;
+    EXPECT_NE(resume_r.output.find(key), std::string::npos) << resume_r.output;
+    return test::step_losses(dir / "metrics.jsonl").at(1);
+  };
+  EXPECT_NE(fine_tune("most", "--own-intensity-share 0.9", "own_intensity_share"), first);
+  EXPECT_NE(fine_tune("jaw", "--jaw-weight 10", "jaw_weight"), first);
+  EXPECT_GT(fine_tune("lip", "--lip-weight 1", "lip_weight"), first);
 
   r = test::run_think2sing("-q train " + data.string() + " -o " + half.string() + args + " --init-from " + ckpt + " --resume");
   EXPECT_EQ(r.exit_code, 2) << r.output;
