@@ -95,8 +95,8 @@ FrameFeatures under_a_band(bool level, float band_db) {
     const double t = static_cast<double>(k) / 30.0;
     const bool voice = t >= 3.0 && t < 7.0;
     const double vibrato = level ? 0.0 : 0.4 * std::sin(2.0 * M_PI * 5.5 * t);
-    const double note = notes[static_cast<int>((t - 3.0) / 0.5) % 4];
-    f.f0_hz.push_back(voice ? static_cast<float>(note * std::pow(2.0, vibrato / 12.0)) : 330.0f);
+    const double note = voice ? notes[static_cast<int>((t - 3.0) / 0.5) % 4] : 330.0;
+    f.f0_hz.push_back(static_cast<float>(voice ? note * std::pow(2.0, vibrato / 12.0) : note));
     f.voicing.push_back(0.9f);
     f.loudness_dbfs.push_back(!voice ? band_db : std::fmod(t - 3.0, 0.5) >= 0.4 ? -28.0f : -20.0f);
     f.onset_strength.push_back(0.0f);
