@@ -3,11 +3,8 @@
 // seed 0, the recording's lyrics when known. A cappella, the jaw opening must follow the voice:
 // Pearson r of the opening with the voiced indicator >= 0.5, and the mean opening in voiced frames
 // >= 2x that in the gaps. With a band, the mouth must not sing along with it: the mean opening in
-// the sung stretches >= 4x that in the instrumental ones, and on two of the three recordings the
-// issue's own figure, the opening's std sung / instrumental >= 2. fishin_en_band misses that one
-// (1.46): two short stretches annotated instrumental (14.7-15.15 s, 24.9-25.9 s) carry a pitched,
-// wavering part at the melody's pitch and loudness that the live-voice gate takes for the voice
-// (docs/MODEL.md, "The jaw under a band"). scripts/dev-set-figures.py prints the same figures.
+// the sung stretches >= 4x that in the instrumental ones, and the issue's own figure, the opening's
+// std sung / instrumental >= 2. scripts/dev-set-figures.py prints the same figures.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -79,15 +76,10 @@ INSTANTIATE_TEST_SUITE_P(DevelopmentSet, RealJaw,
                                            "vocadito01_tl_acappella", "vocadito10_en_acappella",
                                            "vocadito14_en_acappella"));
 
-struct BandCase {
-  std::string name;
-  bool std_ratio;  // whether the std figure is asserted (see the file comment)
-};
-
-class RealBandJaw : public ::testing::TestWithParam<BandCase> {};
+class RealBandJaw : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RealBandJaw, TheMouthDoesNotSingAlongWithTheBand) {
-  const std::string name = GetParam().name;
+  const std::string name = GetParam();
   const json truth = json::parse(test::read_file(kReal / (name + ".json")));
   ASSERT_EQ(truth["accompaniment"], "band");
   const MotionSequence m = animate(name, truth);
@@ -102,13 +94,12 @@ TEST_P(RealBandJaw, TheMouthDoesNotSingAlongWithTheBand) {
   const double opening = sung.mean() / std::max(band.mean(), 1e-9), spread = sung.sd() / std::max(band.sd(), 1e-9);
   std::printf("%s: jaw opening sung / instrumental %.2f, std sung / instrumental %.2f\n", name.c_str(), opening, spread);
   EXPECT_GE(opening, 4.0) << name;
-  if (GetParam().std_ratio) EXPECT_GE(spread, 2.0) << name;
+  EXPECT_GE(spread, 2.0) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(DevelopmentSet, RealBandJaw,
-                         ::testing::Values(BandCase{"fishin_en_band", false}, BandCase{"slowmotiondream_en_band", true},
-                                           BandCase{"vocadito01_vibeace_tl_band", true}),
-                         [](const auto& info) { return info.param.name; });
+                         ::testing::Values("fishin_en_band", "slowmotiondream_en_band", "vocadito01_vibeace_tl_band"),
+                         [](const auto& info) { return std::string(info.param); });
 
 }  // namespace
 }  // namespace t2s
