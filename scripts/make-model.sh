@@ -5,7 +5,7 @@
 #
 #   scripts/make-model.sh BINARY [WORK_DIR]      (the Makefile's `make model`)
 #
-# Override the size with SONGS=…, STEPS=…, BASELINE_STEPS=…, BATCH=…, LR_SCHEDULE=constant|cosine (docs/MODEL.md records what was shipped); BASELINES="regression
+# Override the size with SONGS=…, STEPS=…, BASELINE_STEPS=…, BATCH=…, LR_SCHEDULE=constant|cosine, LIP_WEIGHT=… (docs/MODEL.md records what was shipped); BASELINES="regression
 # direct-flame lyrics-sub" also trains those variants on the same split (models/think2sing-small-VARIANT.t2s).
 set -euo pipefail
 bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
@@ -15,6 +15,7 @@ steps="${STEPS:-2500}"  # the shipped model (docs/MODEL.md); more steps resume f
 baseline_steps="${BASELINE_STEPS:-2000}"  # the shipped regression and direct-flame (lyrics-sub: 1,000)
 batch="${BATCH:-32}"
 schedule="${LR_SCHEDULE:-cosine}"  # the shipped model: 4e-4 down to 4e-5 (docs/MODEL.md); the baselines keep the constant rate
+lip_weight="${LIP_WEIGHT:-1}"  # the shipped model's lips through the head model (train --lip-weight; the baselines have none)
 root="$(cd "$(dirname "$0")/.." && pwd)"
 models="$root/models"
 mkdir -p "$models"
@@ -32,7 +33,7 @@ resume=()
 [ -f "$work/run/checkpoint.t2s" ] && resume=(--resume)
 "$bin" --threads 1 train "$work/data" -o "$work/run" --preset small --variant full \
   --train-steps "$steps" --batch-size "$batch" --seed 2026 --checkpoint-every 250 --eval-windows 64 \
-  --lr-schedule "$schedule" --lr-final 0.1 --release "$models/think2sing-small.t2s" "${resume[@]}"
+  --lr-schedule "$schedule" --lr-final 0.1 --lip-weight "$lip_weight" --release "$models/think2sing-small.t2s" "${resume[@]}"
 cp "$work/data/agra.sqlite" "$models/think2sing-small.agra.sqlite.tmp"
 mv "$models/think2sing-small.agra.sqlite.tmp" "$models/think2sing-small.agra.sqlite"
 cp "$work/data/thresholds.json" "$models/think2sing-small.thresholds.json.tmp"

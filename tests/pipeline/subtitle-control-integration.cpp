@@ -154,9 +154,10 @@ std::string srt_of(const std::string& table) {
 }
 
 // One sample says little, so three seeds' mean is asserted, against issue 18's 0.8. The shipped model
-// (the eleventh retrain) scores 0.875 on each seed with the live-voice jaw stage, 0.958 without it: two
-// of the asked singing smiles lie in fishin's instrumental stretches, where the stage now shuts the
-// jaw, so they come out closed-lipped (docs/MODEL.md, "The jaw under a band").
+// (the twelfth retrain) scores 0.852 on each seed (the mouth matches 3 of its 6): two of the asked
+// singing smiles lie in fishin's instrumental stretches, where the live-voice jaw stage shuts the jaw,
+// so they come out closed-lipped (docs/MODEL.md, "The jaw under a band"; the eleventh scored 0.958
+// before that stage, 0.875 with it).
 TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   const fs::path dir = test::scratch_dir("subtitle-round-trip");
