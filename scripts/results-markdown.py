@@ -114,6 +114,10 @@ for name, why in variant_why.items():
         if liveliest and liveliest.startswith("Think2Sing, "):
             text += f"; the liveliest learnt row is the full model's ({liveliest}), which these metrics do not credit"
         text += ". "
+    won = [label for metric, label in (("lve_mm", "LVE"), ("fve_mm", "FVE"), ("snd", "SND")) if gt[metric] < m[metric]]
+    if won:
+        text += (f"With the GT subtitles the full model beats it on {', '.join(won)} (LVE {gt['lve_mm']:.2f}, FVE "
+                 f"{gt['fve_mm']:.3f}, SND {gt['snd']:.4f}), so there the gap is the Sing-CoT subtitles', not the generator's. ")
     text += f"Its adherence to the GT subtitles: {f1(m):.3f}, full with the same subtitles {f1(gt):.3f}"
     if name == "direct-flame":
         if f1(m) > f1(gt):
@@ -134,6 +138,13 @@ if gt and cot and gt["lve_mm"] > cot["lve_mm"]:
         "Likely the same effect as above: subtitles transferred from retrieved lines ask for less specific motion than "
         "the annotated ones, and LVE rewards motion nearer the mean; upper-face dynamics (FDD "
         f"{gt['fdd_paper']:.1f} vs {cot['fdd_paper']:.1f}) and SND are nearer the GT with the GT subtitles.")
+if fdd and not nearest.startswith("Think2Sing, ") and gt:
+    side = lambda v: "overshoots (more upper-face dynamics than the GT)" if v < 0 else "undershoots (less than the GT)"
+    reasons.append(
+        f"- **FDD: {nearest} is nearer 0** ({rows[nearest]['fdd_paper']:.2f} against the full model's "
+        f"{gt['fdd_paper']:.2f} with GT subtitles): FDD is signed and averaged, and {nearest} {side(rows[nearest]['fdd_paper'])} "
+        f"where the full model {side(gt['fdd_paper'])}: its brows and eyelids move less than the performer's. The "
+        "upper face's guidance moves FDD (docs/MODEL.md measures the trade against adherence).")
 if reasons:
     out.append("Why an ordering fails here:\n")
     out.extend(reasons)
