@@ -51,7 +51,8 @@ def check(what, ok, detail):
     checks.append(f"| {what} | {'holds' if ok else 'does not hold'} | {detail} |")
 
 
-for metric, label in (("lve_mm", "LVE"), ("fve_mm", "FVE"), ("snd", "SND")):
+ERROR_METRICS = (("lve_mm", "LVE"), ("fve_mm", "FVE"), ("snd", "SND"))  # per-frame errors, lower is better
+for metric, label in ERROR_METRICS:
     if gt and cot:
         check(f"full (GT subtitles) ≤ full (Sing-CoT subtitles) on {label}", gt[metric] <= cot[metric],
               f"{gt[metric]:.4f} vs {cot[metric]:.4f}")
@@ -101,7 +102,7 @@ for name, why in variant_why.items():
     m = others[name]
     if not (m and cot and gt):
         continue
-    beaten = [label for metric, label in (("lve_mm", "LVE"), ("fve_mm", "FVE"), ("snd", "SND")) if m[metric] <= cot[metric]]
+    beaten = [label for metric, label in ERROR_METRICS if m[metric] <= cot[metric]]
     if not beaten:
         continue
     text = (f"- **{name} beats full (Sing-CoT subtitles) on {', '.join(beaten)}** (LVE {m['lve_mm']:.2f} vs {cot['lve_mm']:.2f} mm, "
@@ -114,7 +115,7 @@ for name, why in variant_why.items():
         if liveliest and liveliest.startswith("Think2Sing, "):
             text += f"; the liveliest learnt row is the full model's ({liveliest}), which these metrics do not credit"
         text += ". "
-    won = [label for metric, label in (("lve_mm", "LVE"), ("fve_mm", "FVE"), ("snd", "SND")) if gt[metric] < m[metric]]
+    won = [label for metric, label in ERROR_METRICS if gt[metric] < m[metric]]
     if won:
         text += (f"With the GT subtitles the full model beats it on {', '.join(won)} (LVE {gt['lve_mm']:.2f}, FVE "
                  f"{gt['fve_mm']:.3f}, SND {gt['snd']:.4f}), so there the gap is the Sing-CoT subtitles', not the generator's. ")
