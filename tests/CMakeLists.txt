@@ -11,6 +11,7 @@ file(MAKE_DIRECTORY ${T2S_TEST_WORK})
 
 add_library(t2s_test_support STATIC support/test-support.cpp)
 target_include_directories(t2s_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(t2s_test_support PRIVATE GTest::gtest)
 target_compile_definitions(t2s_test_support PRIVATE
   T2S_TEST_WORK="${T2S_TEST_WORK}"
   T2S_BINARY="$<TARGET_FILE:think2sing>")

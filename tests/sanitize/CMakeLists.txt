@@ -29,6 +29,7 @@ set(T2S_TEST_WORK ${CMAKE_BINARY_DIR}/test-work)
 file(MAKE_DIRECTORY ${T2S_TEST_WORK})
 add_library(t2s_san_test_support STATIC ${T2S_ROOT}/tests/support/test-support.cpp)
 target_include_directories(t2s_san_test_support PUBLIC ${T2S_ROOT}/tests/support)
+target_link_libraries(t2s_san_test_support PRIVATE GTest::gtest)
 target_compile_definitions(t2s_san_test_support PRIVATE T2S_TEST_WORK="${T2S_TEST_WORK}" T2S_BINARY="${T2S_BINARY}")
 
 enable_testing()

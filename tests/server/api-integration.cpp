@@ -33,7 +33,7 @@ class RunningServer {
   explicit RunningServer(const std::string& name, ServerOptions o = {}, bool keep = false) {
     o.host = "127.0.0.1";
     o.port = 0;
-    o.studio.workspace = keep ? fs::path(T2S_TEST_WORK) / name : test::scratch_dir(name);
+    o.studio.workspace = keep ? test::scratch_path(name) : test::scratch_dir(name);
     workspace_ = o.studio.workspace;
     server_ = std::make_unique<StudioServer>(o);
     thread_ = std::thread([this] { server_->run(); });

@@ -2,9 +2,10 @@
 // workspace, driven by tests/server/js/studio-e2e.mjs in headless Chromium (a failing job shows
 // its error; upload, run, play; an invalid edit shows the validator's message; retime, add and
 // delete blocks; edit a mouth block to `smile strongly`, regenerate, mouthSmile rose inside it).
-// Screenshots of each step stay in T2S_TEST_WORK/server-studio/shots. Needs node, the npm
-// packages of tests/export/js and web (scripts/setup.sh) and Debian's chromium; fails (does not
-// skip) with the command to run when one is missing.
+// Screenshots of each step stay in
+// T2S_TEST_WORK/server-studio@Studio.UploadPlayEditRegenerateInTheBrowser/shots. Needs node, the
+// npm packages of tests/export/js and web (scripts/setup.sh) and Debian's chromium; fails (does
+// not skip) with the command to run when one is missing.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -13,8 +15,20 @@
 
 namespace t2s::test {
 
+std::filesystem::path scratch_path(const std::string& name) {
+  // ctest runs every test in its own process, several at once: a helper that several tests call with one name
+  // must still get one folder per test, so the running test's full name is part of the folder's.
+  std::string owner;
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    owner = std::string("@") + info->test_suite_name() + "." + info->name();
+    for (char& c : owner)
+      if (c == '/') c = '_';
+  }
+  return std::filesystem::path(T2S_TEST_WORK) / (name + owner);
+}
+
 std::filesystem::path scratch_dir(const std::string& name) {
-  auto dir = std::filesystem::path(T2S_TEST_WORK) / name;
+  auto dir = scratch_path(name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

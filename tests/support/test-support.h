@@ -6,7 +6,9 @@
 
 namespace t2s::test {
 
-// A fresh, empty directory under the build's test-work folder, unique per test.
+// The folder `name` of the running test under the build's test-work folder (the test's full name is part of it,
+// so tests that run at once never share one); scratch_path leaves it as it is, scratch_dir empties and creates it.
+std::filesystem::path scratch_path(const std::string& name);
 std::filesystem::path scratch_dir(const std::string& name);
 
 struct RunResult {
