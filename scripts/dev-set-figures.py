@@ -7,6 +7,8 @@ animated (`think2sing animate --no-video`, seed 0, its lyrics when known) and th
                           and the mean opening sung / instrumental (reported beside it, no target)
   a-cappella recordings:  Pearson r of the opening with the voiced indicator (>= 0.5), and the mean
                           opening in voiced frames / in the silent gaps (>= 2)
+  all recordings pooled:  the neck's p99 of |angle| per axis (motion.npz neck_pose, degrees), the measure of
+                          `dataset stats` (issue 18: within 20 % of the training corpus's, never beyond 25)
 
   scripts/dev-set-figures.py BINARY WORK_DIR [ANIMATE_ARGS...]   e.g. --separate-vocals, --model M
 Prints a markdown table on stdout."""
@@ -28,6 +30,7 @@ def inside(t, stretches):
 
 
 print("| recording | accompaniment | figure | value | target |\n| --- | --- | --- | --- | --- |")
+necks = []
 for meta_path in sorted(real.glob("*.json")):
     name = meta_path.stem
     meta = json.loads(meta_path.read_text())
@@ -38,6 +41,7 @@ for meta_path in sorted(real.glob("*.json")):
         args += ["--lyrics", str(lyrics)]
     subprocess.run(args + extra, check=True)
     m = np.load(out / "motion.npz")
+    necks.append(np.degrees(np.abs(m["neck_pose"].reshape(-1, 3).astype(np.float64))))
     jaw = np.abs(m["jaw_pose"][:, 0].astype(np.float64))
     t = np.arange(len(jaw)) / float(m["fps"])
     voiced = inside(t, meta["voiced"])
@@ -53,3 +57,7 @@ for meta_path in sorted(real.glob("*.json")):
         ratio = jaw[voiced].mean() / max(jaw[gaps].mean(), 1e-9) if gaps.any() else float("nan")
         print(f"| {name} | a-cappella | jaw-voicing r | {r:.2f} | >= 0.5 |")
         print(f"| {name} | a-cappella | jaw opening voiced / gaps | {ratio:.2f} | >= 2 |")
+neck = np.concatenate(necks)
+p99 = np.percentile(neck, 99, axis=0)
+print(f"| all {len(necks)} pooled | - | neck p99 pitch / yaw / roll (max), degrees | "
+      f"{p99[0]:.1f} / {p99[1]:.1f} / {p99[2]:.1f} ({neck.max():.1f}) | corpus's +20 %, <= 25 |")

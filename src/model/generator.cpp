@@ -45,11 +45,20 @@ int Generator::overlap(const GenerateOptions& options) const {
 std::int64_t Generator::parameters() const { return impl_->parameters; }
 int Generator::proxy_dims() const { return impl_->config.intensity_dims(); }
 
-double limit_neck_angle(double radians) {
-  const double knee = kNeckKneeDeg * M_PI / 180.0, span = (kNeckLimitDeg - kNeckKneeDeg) * M_PI / 180.0;
-  const double a = std::abs(radians);
+double limit_neck_angle(double radians, double knee, double limit) {
+  const double span = limit - knee, a = std::abs(radians);
   if (a <= knee) return radians;
   return std::copysign(knee + span * std::tanh((a - knee) / span), radians);
+}
+
+std::array<NeckLimit, 3> neck_limits(const std::vector<float>& neck_p99) {
+  const double deg = M_PI / 180.0, ceiling = kNeckLimitDeg * deg;
+  std::array<NeckLimit, 3> out;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double knee = neck_p99.size() == 3 ? std::min<double>(neck_p99[j], ceiling / kNeckHeadroom) : kNeckKneeDeg * deg;
+    out[j] = {knee, neck_p99.size() == 3 ? knee * kNeckHeadroom : ceiling};
+  }
+  return out;
 }
 int Generator::trained_steps() const { return impl_->step; }
 
@@ -239,10 +248,11 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   }) : x_all.narrow(1, kNeckDims, M);
   const auto x_cpu = x_all.cpu().contiguous();
   auto xa = x_cpu.accessor<float, 2>();
+  const auto limits = neck_limits(g.stats.neck_p99);
   for (int f = 0; f < T; ++f)
     for (int j = 0; j < 3; ++j)
-      out.neck_pose[static_cast<std::size_t>(f) * 3 + j] =
-          static_cast<float>(limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j]));
+      out.neck_pose[static_cast<std::size_t>(f) * 3 + j] = static_cast<float>(
+          limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j], limits[j].knee, limits[j].limit));
   denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
   if (options.jaw_follows_voice)
     apply_jaw_voicing(out, jaw_voicing(features, options.voice), g.stats.motion_mean[static_cast<std::size_t>(E)]);

@@ -64,6 +64,7 @@ nlohmann::json norm_stats_json(const NormStats& s) {
           {"neck_std", s.neck_std}, {"motion_mean", s.motion_mean}, {"motion_std", s.motion_std},
           {"range_mean", s.range_mean}};
   if (!s.intensity_scale.empty()) j["intensity_scale"] = s.intensity_scale;
+  if (!s.neck_p99.empty()) j["neck_p99"] = s.neck_p99;
   return j;
 }
 
@@ -82,6 +83,10 @@ NormStats norm_stats_from_json(const nlohmann::json& j) {
       throw UserError("normalisation stats: intensity_scale must have 84 values");
     for (float v : s.intensity_scale)
       if (!(v > 0.0f && std::isfinite(v))) throw UserError("normalisation stats: intensity_scale values must be positive");
+    if (j.contains("neck_p99")) s.neck_p99 = j.at("neck_p99").get<std::vector<float>>();
+    if (!s.neck_p99.empty() && s.neck_p99.size() != 3) throw UserError("normalisation stats: neck_p99 must have 3 values");
+    for (float v : s.neck_p99)
+      if (!(v > 0.0f && v < 3.2f)) throw UserError("normalisation stats: neck_p99 values must be angles in (0, pi) radians");
     const bool audio_ok = (s.audio_mean.size() == kAudioChannels || s.audio_mean.size() == kInputChannels) &&
                           s.audio_std.size() == s.audio_mean.size();
     if (!audio_ok || s.neck_mean.size() != 3 ||

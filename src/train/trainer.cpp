@@ -363,6 +363,7 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
   double lambda[6] = {1, 1, 1, 1, 1, 1};
   int step0 = 0;
   CheckpointFile resumed;
+  bool stats_gained = false;  // a resumed checkpoint's normalisation stats gained a figure of the same split
   model::PluggedEncoders plugged;
   torch::serialize::InputArchive resumed_archive;
   if (opt.resume) {
@@ -411,6 +412,10 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
         if (ht.contains(k)) train_json[k] = ht.at(k);
       config = model_config_from_json(h.at("config"));
       stats = norm_stats_from_json(h.at("norm"));
+      if (stats.neck_p99.empty()) {  // a checkpoint from before it: the same split's (saved even with nothing to train)
+        stats.neck_p99 = neck_p99(train);
+        stats_gained = true;
+      }
       words = h.at("vocabulary").get<std::vector<std::string>>();
       step0 = checkpoint_header_int(resumed, "/step", ckpt);
       auto w = h.at("adaptive_weights").get<std::vector<double>>();
@@ -655,7 +660,13 @@ TrainResult train_generator(const TrainOptions& opt, const Progress& progress) {
       progress(step + 1, opt.steps, msg);
     }
   }
-  if (step0 >= opt.steps && lead) log_warn("the checkpoint is already at step {}: nothing to train", step0);
+  if (step0 >= opt.steps && lead) {
+    log_warn("the checkpoint is already at step {}: nothing to train", step0);
+    if (stats_gained) {
+      save(step0);
+      log_info("its normalisation stats gained the training split's neck p99");
+    }
+  }
   if (pg) pg->barrier();  // a worker ends once rank 0 has written the last checkpoint
   result.last_step = std::max(step0, opt.steps);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -174,7 +174,22 @@ NormStats compute_norm_stats(const std::vector<TrainingClip>& clips, int window)
     for (const TrainingClip& c : clips) all.insert(all.end(), c.displacement.begin(), c.displacement.end());
     st.intensity_scale = signed_intensity_scale(all);
   }
+  st.neck_p99 = neck_p99(clips);
   return st;
+}
+
+std::vector<float> neck_p99(const std::vector<TrainingClip>& clips) {
+  std::vector<float> out(3, 0.0f);
+  for (std::size_t j = 0; j < 3; ++j) {
+    std::vector<float> a;
+    for (const TrainingClip& c : clips)
+      for (std::size_t k = 0; k < c.frames; ++k) a.push_back(std::abs(c.neck[k * 3 + j]));
+    if (a.empty()) return {};
+    const std::size_t at = std::min(a.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(a.size())));
+    std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(at), a.end());
+    out[j] = std::max(a[at], 1e-3f);  // a corpus without neck motion still gets a (tiny) positive knee
+  }
+  return out;
 }
 
 std::vector<WindowRef> sample_windows(const std::vector<TrainingClip>& clips, int window, int count,

@@ -2,11 +2,13 @@
 // evaluation windows, window subtitles and the checkpoint container.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "test-support.h"
 #include "think2sing/core/error.h"
 #include "think2sing/model/checkpoint-file.h"
+#include "think2sing/model/generator.h"
 #include "think2sing/model/model-inputs.h"
 #include "think2sing/train/training-data.h"
 
@@ -91,6 +93,53 @@ TEST(TrainingData, SignedIntensitiesUseOneFixedScaleForEveryWindow) {
   // a dataset built before the signed proxy: no scale
   clips[1].displacement.clear();
   EXPECT_TRUE(compute_norm_stats(clips, 40).intensity_scale.empty());
+}
+
+TEST(TrainingData, TheNeckLimitKneesAtTheCorpussP99PerAxis) {
+  std::vector<TrainingClip> clips = {clip_of(100), clip_of(100)};
+  for (auto& c : clips) {
+    c.neck.assign(c.frames * 3, 0.0f);
+    c.audio.assign(c.frames * kInputChannels, 0.0f);
+    c.motion.assign(c.frames * 3, 0.0f);
+    for (std::size_t k = 0; k < c.frames; ++k) {
+      c.neck[k * 3 + 1] = (k % 2 ? -1.0f : 1.0f) * 0.001f * static_cast<float>(k);  // yaw: |angle| 0 .. 0.099 rad
+      c.neck[k * 3 + 2] = 0.2f;                                                     // roll: always 0.2
+    }
+  }
+  const std::vector<float> p99 = neck_p99(clips);
+  ASSERT_EQ(p99.size(), 3u);
+  EXPECT_FLOAT_EQ(p99[0], 1e-3f);  // pitch never moves: the floor
+  EXPECT_FLOAT_EQ(p99[1], 0.099f);  // 198 of the 200 frames are under it
+  EXPECT_FLOAT_EQ(p99[2], 0.2f);
+  NormStats st = compute_norm_stats(clips, 40);
+  EXPECT_EQ(st.neck_p99, p99);
+  EXPECT_EQ(norm_stats_from_json(norm_stats_json(st)).neck_p99, p99);
+  nlohmann::json old = norm_stats_json(st);
+  old.erase("neck_p99");
+  EXPECT_TRUE(norm_stats_from_json(old).neck_p99.empty());  // a checkpoint from before it
+  old["neck_p99"] = {0.1, -0.1, 0.1};
+  EXPECT_THROW(norm_stats_from_json(old), UserError);
+
+  const auto limits = neck_limits({0.1f, 0.2f, 0.4f});
+  const double deg = M_PI / 180.0;
+  EXPECT_DOUBLE_EQ(limits[0].knee, double(0.1f));
+  EXPECT_DOUBLE_EQ(limits[0].limit, double(0.1f) * kNeckHeadroom);
+  EXPECT_NEAR(limits[2].limit, kNeckLimitDeg * deg, 1e-12);  // 0.4 rad * 1.2 would pass 25 degrees
+  for (const auto& l : neck_limits({})) {
+    EXPECT_DOUBLE_EQ(l.knee, kNeckKneeDeg * deg);
+    EXPECT_DOUBLE_EQ(l.limit, kNeckLimitDeg * deg);
+  }
+  // unchanged to the knee, then compressed, rising, and never past the limit
+  EXPECT_DOUBLE_EQ(limit_neck_angle(-0.09, 0.1, 0.12), -0.09);
+  EXPECT_LE(limit_neck_angle(3.0, 0.1, 0.12), 0.12);
+  double last = 0.1;
+  for (double a = 0.105; a < 0.16; a += 0.005) {
+    const double y = limit_neck_angle(a, 0.1, 0.12);
+    EXPECT_GT(y, last);
+    EXPECT_LT(y, 0.12);
+    EXPECT_DOUBLE_EQ(limit_neck_angle(-a, 0.1, 0.12), -y);
+    last = y;
+  }
 }
 
 TEST(CheckpointFile, RoundTripsAndRefusesWrongOrCorruptFiles) {

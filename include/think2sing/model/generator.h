@@ -15,8 +15,8 @@
 // Memory is O(frames) plus a batch of activations per worker. Generated
 // intensities are denormalised with the train split's mean window min/max (the GT range is unknown
 // at inference) for arch-1 models; arch-2 intensities carry their magnitude (a fixed scale of the
-// training split) and Intensity2Motion takes them alone. The neck pose is limited softly to
-// kNeckLimitDeg per axis (captured heads rarely pass 15-20 degrees). Not thread-safe per object
+// training split) and Intensity2Motion takes them alone. The neck pose is limited softly per
+// axis to a little over the training corpus's p99 (neck_limits; captured heads rarely pass 15-20 degrees). Not thread-safe per object
 // (libtorch modules); use one Generator per thread.
 #include <array>
 #include <cstdint>
@@ -60,11 +60,19 @@ struct GenerateOptions {
   std::vector<double> beats = {};
 };
 
-// Soft limit of the generated neck pose per axis (degrees): values pass unchanged up to
-// kNeckKneeDeg and are compressed smoothly (tanh) beyond it, never past kNeckLimitDeg.
+// Soft limit of the generated neck pose per axis: values pass unchanged up to `knee` and are
+// compressed smoothly (tanh) beyond it, never past `limit` (radians, 0 < knee < limit).
+double limit_neck_angle(double radians, double knee, double limit);
+// The knee and limit of each neck axis for a model: knee at the training corpus's p99 of |angle|
+// (NormStats::neck_p99), limit kNeckHeadroom times it and never past kNeckLimitDeg; checkpoints
+// without neck_p99 get kNeckKneeDeg for every axis.
+inline constexpr double kNeckHeadroom = 1.2;  // issue 18: the neck's p99 within 20 % of the corpus's
 inline constexpr double kNeckKneeDeg = 18.0;
 inline constexpr double kNeckLimitDeg = 25.0;
-double limit_neck_angle(double radians);
+struct NeckLimit {
+  double knee = 0.0, limit = 0.0;  // radians
+};
+std::array<NeckLimit, 3> neck_limits(const std::vector<float>& neck_p99);
 
 // The per-window min/max of dL that an arch-1 Intensity2Motion is given with the intensities.
 enum class IntensityRange {

@@ -35,6 +35,8 @@ struct NormStats {
   std::vector<float> range_mean;               // [84] mean per-window dL min (42) then max (42), metres,
                                                // used as the range of generated intensities (arch 1)
   std::vector<float> intensity_scale;          // [84] fixed scale of the signed proxy, metres (arch 2; empty for arch 1)
+  std::vector<float> neck_p99;                 // [3]  p99 of |neck pose| per axis over the training frames, radians
+                                               // (the soft neck limit's knee; empty in checkpoints before it)
 };
 nlohmann::json norm_stats_json(const NormStats& s);
 NormStats norm_stats_from_json(const nlohmann::json& j);  // throws UserError when malformed

@@ -42,8 +42,11 @@ std::vector<TrainingClip> load_training_clips(const std::filesystem::path& data_
 
 // Per-channel mean/std over every frame of `clips` (std floored at 1e-3), the mean window
 // min/max of dL over windows of `window` frames and, when every clip has them, the fixed scale of the
-// signed displacements (signed_intensity_scale: the 99th percentile of |d| per channel).
+// signed displacements (signed_intensity_scale: the 99th percentile of |d| per channel) and neck_p99.
 NormStats compute_norm_stats(const std::vector<TrainingClip>& clips, int window);
+// The 99th percentile of |neck pose| per axis over every frame of `clips`, radians (the generator's soft
+// neck limit; floored at 1e-3); empty when there are no frames.
+std::vector<float> neck_p99(const std::vector<TrainingClip>& clips);
 
 struct WindowRef {
   int clip = 0;
