@@ -37,11 +37,13 @@ struct GenerateOptions {
   std::uint64_t seed = 0;
   double guidance = 1.5;  // classifier-free guidance w (1 = conditional only, half the cost)
   // Per-region guidance (Region order: eyebrows, eyes, mouth, neck); a negative entry uses `guidance`.
-  // The defaults are the best of each region in the guidance sweep of docs/RESULTS.md (30 held-out
-  // songs): guidance overshoots the eyes' categories (a squint pushed to a close) and the brows', and
-  // helps the mouth and the neck. `--guidance W` sets every region to W. The studio raises the
-  // regions a user edited.
-  std::array<double, 4> region_guidance = {1.0, 1.0, 1.5, 2.0};
+  // The defaults were chosen on a validation corpus (24 songs of `synth --seed 77`, not the test
+  // songs; docs/MODEL.md): guidance overshoots the eyes' categories (a squint pushed to a close) and
+  // the brows', and helps the mouth and the neck (neck 3: adherence 0.758 against 0.691 at 2 and 0.733
+  // at 4); a touch on the upper face (brows 1.1, eyes 1.05) brings its dynamics nearer the captured
+  // ones (FDD 43.9 -> 27.6) for 0.011 of the brows' adherence. `--guidance W` sets every region to W.
+  // The studio raises the regions a user edited.
+  std::array<double, 4> region_guidance = {1.1, 1.05, 1.5, 3.0};
   // The weight region `r` (Region order) is generated with.
   double region_weight(std::size_t r) const { return region_guidance[r] >= 0.0 ? region_guidance[r] : guidance; }
   int steps = 20;         // DDIM steps
