@@ -21,6 +21,7 @@
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/core/error.h"
 #include "think2sing/dataset/dataset-index.h"
+#include "think2sing/model/checkpoint-file.h"
 #include "think2sing/model/generator.h"
 #include "think2sing/train/trainer.h"
 #include "train-corpus.h"
@@ -131,6 +132,25 @@ TEST_F(Train, CorruptOrMismatchingCheckpointsAreRefused) {
   r = test::run_think2sing("-q train " + data.string() + " -o " + dir.string() + kArgs + " --resume");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("not a think2sing checkpoint"), std::string::npos) << r.output;
+}
+
+// A checkpoint from before norm.neck_p99: --resume with nothing left to train adds it (the same split's)
+// and saves it at the step it was.
+TEST_F(Train, ResumingAnOlderCheckpointAddsTheNecksP99) {
+  const fs::path dir = test::scratch_dir("train-neck-p99");
+  CheckpointFile f = read_checkpoint_file(checkpoint_path(run));
+  const auto p99 = f.header.at("norm").at("neck_p99").get<std::vector<float>>();
+  ASSERT_EQ(p99.size(), 3u);
+  for (float v : p99) EXPECT_GT(v, 1e-3f);  // the corpus's heads move
+  f.header["norm"].erase("neck_p99");
+  write_checkpoint_file(checkpoint_path(dir), f);
+  fs::copy_file(run / "metrics.jsonl", dir / "metrics.jsonl");
+  auto r = test::run_think2sing("--threads 1 -q train " + data.string() + " -o " + dir.string() + kArgs + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CheckpointFile g = read_checkpoint_file(checkpoint_path(dir));
+  EXPECT_EQ(g.header.at("norm").at("neck_p99").get<std::vector<float>>(), p99);
+  EXPECT_EQ(g.header.at("step"), f.header.at("step"));
+  EXPECT_EQ(Generator::load(checkpoint_path(dir)).trained_steps(), f.header.at("step").get<int>());
 }
 
 // --lr-schedule cosine: the rate falls from --lr to --lr-final x --lr over the run, the first update
