@@ -86,7 +86,7 @@ NormStats norm_stats_from_json(const nlohmann::json& j) {
     if (j.contains("neck_p99")) s.neck_p99 = j.at("neck_p99").get<std::vector<float>>();
     if (!s.neck_p99.empty() && s.neck_p99.size() != 3) throw UserError("normalisation stats: neck_p99 must have 3 values");
     for (float v : s.neck_p99)
-      if (!(v > 0.0f && v < 3.2f)) throw UserError("normalisation stats: neck_p99 values must be angles in (0, pi) radians");
+      if (!(v > 0.0f && v < 3.2f)) throw UserError("normalisation stats: neck_p99 values must be angles in (0, 3.2) radians");
     const bool audio_ok = (s.audio_mean.size() == kAudioChannels || s.audio_mean.size() == kInputChannels) &&
                           s.audio_std.size() == s.audio_mean.size();
     if (!audio_ok || s.neck_mean.size() != 3 ||

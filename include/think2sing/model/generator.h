@@ -16,8 +16,8 @@
 // intensities are denormalised with the train split's mean window min/max (the GT range is unknown
 // at inference) for arch-1 models; arch-2 intensities carry their magnitude (a fixed scale of the
 // training split) and Intensity2Motion takes them alone. The neck pose is limited softly per
-// axis to a little over the training corpus's p99 (neck_limits; captured heads rarely pass 15-20 degrees). Not thread-safe per object
-// (libtorch modules); use one Generator per thread.
+// axis to a little over the training corpus's p99 (neck_limits; captured heads rarely pass 15-20
+// degrees). Not thread-safe per object (libtorch modules); use one Generator per thread.
 #include <array>
 #include <cstdint>
 #include <filesystem>
