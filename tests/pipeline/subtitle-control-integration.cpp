@@ -154,10 +154,10 @@ std::string srt_of(const std::string& table) {
 }
 
 // One sample says little, so three seeds' mean is asserted, against issue 18's 0.8. The shipped model
-// (the twelfth retrain) scores 0.852 on each seed (the mouth matches 3 of its 6): two of the asked
-// singing smiles lie in fishin's instrumental stretches, where the live-voice jaw stage shuts the jaw,
-// so they come out closed-lipped (docs/MODEL.md, "The jaw under a band"; the eleventh scored 0.958
-// before that stage, 0.875 with it).
+// (the twelfth retrain at its shipped guidance) scores 0.875 on each seed (the mouth matches 3 of its
+// 6): two of the asked singing smiles lie in fishin's instrumental stretches, where the live-voice jaw
+// stage shuts the jaw, so they come out closed-lipped (docs/MODEL.md, "The jaw under a band"; at its
+// first guidance 0.852, the neck matching 5 of 6).
 TEST(SubtitleControl, TheAnnotatorFindsTheHandWrittenSubtitlesInTheMotion) {
   ASSERT_TRUE(fs::exists(kSong)) << kSong;
   const fs::path dir = test::scratch_dir("subtitle-round-trip");
