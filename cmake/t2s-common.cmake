@@ -17,12 +17,13 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(ESPEAKNG REQUIRED IMPORTED_TARGET espeak-ng)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 
 # What a library of torch-free stages links.
 set(T2S_DEPENDENCIES fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
   PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F PkgConfig::RUBBERBAND Eigen3::Eigen SQLite::SQLite3
-  PkgConfig::HTTPLIB PkgConfig::LIBAV PkgConfig::FREETYPE)
+  PkgConfig::HTTPLIB PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::ESPEAKNG)
 
 # The folders of src/ in pipeline order. Sources that need libtorch live in T2S_TORCH_STAGES and are
 # built into a separate library, so that the rest compiles fast (and can be sanitizer-built).

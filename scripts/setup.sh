@@ -30,6 +30,8 @@ PACKAGES=(
   # the synthetic corpus: singing voices, the CMU pronouncing dictionary, and a General MIDI band
   # (FluidR3 as well: the beat test renders a drummer's groove through both SoundFonts)
   festival festvox-kallpc16k festvox-kdlpc16k festlex-cmu fluidsynth timgm6mb-soundfont fluid-soundfont-gm
+  # the lyrics' phonemes in any language (lyrics/phonemes.h): espeak-ng's grapheme-to-phoneme rules
+  libespeak-ng-dev espeak-ng-data
   # glTF export checks (tests/export/js: glTF-Validator, three.js in headless Chromium; node >= 18,
   # so Debian's own nodejs 18 does: playwright-core is pinned to 1.61, the last for node 18)
   nodejs chromium

@@ -18,6 +18,7 @@
 #include "think2sing/lyrics/singing-evidence.h"
 #include "think2sing/lyrics/syllables.h"
 #include "think2sing/lyrics/timed-lyrics.h"
+#include "think2sing/reasoning/lyric-language.h"
 
 namespace t2s {
 namespace {
@@ -46,9 +47,39 @@ std::vector<AnalyzedLine> lines_from_timed(const TimedLyrics& lyrics, const std:
     a.end = std::clamp(a.end, a.start, duration);
     a.text = l.text;
     a.syllables = count_syllables(l.text);
+    a.words = l.words;
     lines.push_back(std::move(a));
   }
   return lines;
+}
+
+// The lines' phonemes (lyrics/phoneme-timing.h), on the analysed voice's hops; a warning names the
+// words the G2P cannot read.
+void time_lyric_phonemes(Analysis& a, const std::string& language) {
+  std::vector<LyricLine> texted;
+  std::string all_text;
+  for (const auto& l : a.lines) {
+    if (l.text.empty()) continue;
+    texted.push_back({l.start, l.end, l.text, l.words});
+    all_text += l.text + "\n";
+  }
+  if (texted.empty()) return;
+  a.language = !language.empty() ? language : std::string(language_code(detect_language(all_text)));
+  PhonemeTrack track = time_phonemes(texted, a.language, a.hops);
+  // line indices of the texted lines back to the analysis' lines
+  std::vector<int> index;
+  for (std::size_t i = 0; i < a.lines.size(); ++i)
+    if (!a.lines[i].text.empty()) index.push_back(static_cast<int>(i));
+  for (auto& p : track.phones) p.line = index[static_cast<std::size_t>(p.line)];
+  a.phonemes = std::move(track.phones);
+  a.unknown_words = std::move(track.unknown_words);
+  if (!a.unknown_words.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < a.unknown_words.size() && i < 8; ++i) list += (i ? ", '" : "'") + a.unknown_words[i] + "'";
+    if (a.unknown_words.size() > 8) list += fmt::format(" and {} more", a.unknown_words.size() - 8);
+    log_warn("no phonemes for {} in language '{}' (espeak-ng cannot read {}): their mouth follows the audio", list,
+             a.language, a.unknown_words.size() == 1 ? "it" : "them");
+  }
 }
 
 }  // namespace
@@ -168,6 +199,8 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
     for (const auto& u : units) a.lines.push_back({u.start, u.end, "", 0, {}});
   }
 
+  time_lyric_phonemes(a, options.language);
+
   const double gate = vocal_gate_dbfs(a.hops);
   std::vector<AcousticDescriptors> described;
   for (auto& l : a.lines) described.push_back(describe_line(a.hops, a.phrases, gate, l.start, l.end, l.syllables));
@@ -224,6 +257,10 @@ nlohmann::json analysis_json(const Analysis& a) {
   for (double t : a.beats.times) beats.push_back(round_to(t, 3));
   nlohmann::json phrases = nlohmann::json::array();
   for (const auto& p : a.phrases) phrases.push_back({round_to(p.start, 3), round_to(p.end, 3)});
+  nlohmann::json phonemes = nlohmann::json::array();
+  for (const auto& p : a.phonemes)
+    phonemes.push_back({{"start", round_to(p.start, 3)}, {"end", round_to(p.end, 3)}, {"phone", p.phone},
+                        {"viseme", std::string(viseme_name(p.viseme))}, {"line", p.line + 1}, {"word", p.word + 1}});
   return {
       {"format", "think2sing-analysis"},
       {"version", 1},
@@ -246,6 +283,9 @@ nlohmann::json analysis_json(const Analysis& a) {
       {"beats", beats},
       {"silence_rate", round_to(a.silence_rate, 4)},
       {"phrases", phrases},
+      {"language", a.language.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.language)},
+      {"phonemes", phonemes},
+      {"unknown_words", a.unknown_words},
   };
 }
 

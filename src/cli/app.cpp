@@ -54,6 +54,7 @@ std::unique_ptr<Program> make_program() {
   add_eval_command(*app, r);
   add_serve_command(*app, r);
   add_bench_command(*app, r);
+  add_lips_command(*app, r);
   program->app = std::move(app);
   return program;
 }

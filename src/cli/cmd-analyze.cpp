@@ -12,6 +12,7 @@ namespace {
 struct AnalyzeOptions {
   std::string audio;
   std::string lyrics;
+  std::string language;
   std::string accompaniment;
   std::string vocals;
   bool separate_vocals = false;
@@ -28,6 +29,7 @@ void run_analyze(const AnalyzeOptions& o) {
   AnalysisOptions options;
   options.fps = o.fps;
   options.lyrics = o.lyrics;
+  options.language = o.language;
   options.accompaniment = o.accompaniment;
   options.vocals = o.vocals;
   options.separate_vocals = o.separate_vocals;
@@ -56,6 +58,7 @@ void add_analyze_command(CLI::App& root, CommandRegistry& registry) {
   auto* cmd = root.add_subcommand("analyze", "Audio (+ lyrics) -> timed lines with volume/pitch/rate descriptors, beats, features");
   add_audio_input(cmd, &o->audio);
   add_lyrics_option(cmd, &o->lyrics);
+  add_language_option(cmd, &o->language);
   add_vocals_options(cmd, &o->vocals, &o->separate_vocals);
   cmd->add_option("--accompaniment", o->accompaniment, "Accompaniment/mix file for beat tracking (default: the input itself)")
       ->check(CLI::ExistingFile);

@@ -12,6 +12,8 @@ namespace {
 struct AnimateOptions {
   std::string audio;
   std::string lyrics;
+  std::string language;
+  bool audio_mouth = false;
   std::string vocals;
   bool separate_vocals = false;
   std::string subtitles;
@@ -34,6 +36,8 @@ void run_animate_command(const AnimateOptions& o) {
   AnimateRequest r;
   r.audio = o.audio;
   r.lyrics = o.lyrics;
+  r.language = o.language;
+  r.articulate = !o.audio_mouth;
   r.vocals = o.vocals;
   r.separate_vocals = o.separate_vocals;
   r.subtitles = o.subtitles;
@@ -69,6 +73,9 @@ void add_animate_command(CLI::App& root, CommandRegistry& registry) {
   auto* cmd = root.add_subcommand("animate", "Song -> analysis, motion subtitles, motion.npz, head.glb, livelink.csv, preview.mp4");
   add_audio_input(cmd, &o->audio);
   add_lyrics_option(cmd, &o->lyrics);
+  add_language_option(cmd, &o->language);
+  cmd->add_flag("--audio-mouth", o->audio_mouth,
+                "The mouth from the audio only: ignore the lyrics' phonemes (the articulation layer is off)");
   add_vocals_options(cmd, &o->vocals, &o->separate_vocals);
   add_subtitles_option(cmd, &o->subtitles);
   add_model_option(cmd, &o->model);

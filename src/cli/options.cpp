@@ -38,6 +38,11 @@ CLI::Option* add_lyrics_option(CLI::App* app, std::string* value) {
       ->check(CLI::ExistingFile);
 }
 
+CLI::Option* add_language_option(CLI::App* app, std::string* value) {
+  return app->add_option("--language", *value,
+                         "The lyrics' language (ISO 639-1: en, es, ja, ...) for their phonemes (espeak-ng); empty = detected");
+}
+
 void add_vocals_options(CLI::App* app, std::string* stem, bool* separate) {
   auto* vocals = app->add_option("--vocals", *stem,
                                  "Isolated vocal stem of this song (same start and length): analysis from it, no "

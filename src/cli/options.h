@@ -27,6 +27,8 @@ CLI::Option* add_output_option(CLI::App* app, std::string* value, const std::str
 CLI::Option* add_audio_input(CLI::App* app, std::string* value);  // positional, existing file
 CLI::Option* add_motion_input(CLI::App* app, std::string* value);  // positional, existing .npz
 CLI::Option* add_lyrics_option(CLI::App* app, std::string* value);
+// --language CODE: the lyrics' language for their phonemes (AnalysisOptions::language).
+CLI::Option* add_language_option(CLI::App* app, std::string* value);
 // --vocals STEM and --separate-vocals (AnalysisOptions::vocals / separate_vocals).
 void add_vocals_options(CLI::App* app, std::string* stem, bool* separate);
 CLI::Option* add_model_option(CLI::App* app, std::string* value);

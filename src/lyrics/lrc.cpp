@@ -71,6 +71,9 @@ std::string parse_words(std::string_view text, double line_start, std::vector<Ly
       if (close != std::string_view::npos && text[close] == '<') close = std::string_view::npos;
       double t;
       if (close != std::string_view::npos && parse_lrc_time(text.substr(pos + 1, close - pos - 1), &t)) {
+        if (any_tag && t + 0.005 < seg_start)
+          fail(source, line_no, "word time tag '" + std::string(text.substr(pos, close - pos + 1)) +
+                                    "' is earlier than the one before it: word times must not go back");
         any_tag = true;
         flush(t);
         seg_start = t;

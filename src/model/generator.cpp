@@ -256,6 +256,9 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
   if (options.jaw_follows_voice)
     apply_jaw_voicing(out, jaw_voicing(features, options.voice), g.stats.motion_mean[static_cast<std::size_t>(E)]);
+  if (options.articulation)
+    apply_articulation(out, articulation_track(*options.articulation, options.voice ? *options.voice : features,
+                                               out.frames(), out.fps));
   return out;
 }
 

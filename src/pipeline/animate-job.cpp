@@ -57,6 +57,14 @@ class StageClock {
 };
 }  // namespace
 
+ArticulationInput articulation_input(const Analysis& analysis) {
+  ArticulationInput in;
+  in.phones = analysis.phonemes;
+  for (const auto& l : analysis.lines)
+    if (!l.text.empty()) in.lines.emplace_back(l.start, l.end);
+  return in;
+}
+
 AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(const std::string&)>& stage_progress) {
   const auto t_start = std::chrono::steady_clock::now();
   if (r.output_dir.empty()) throw UserError("animate: an output directory is required");
@@ -78,6 +86,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   // 1. analysis, with the training corpus's global levels (an unseen singer, paper §AGRA)
   AnalysisOptions analysis_options;
   analysis_options.lyrics = r.lyrics;
+  analysis_options.language = r.language;
   analysis_options.vocals = r.vocals;
   analysis_options.separate_vocals = r.separate_vocals;
   analysis_options.voice_features = r.generate.jaw_follows_voice;  // the jaw stage's live-voice gate
@@ -129,6 +138,8 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   GenerateOptions generate = r.generate;
   generate.beats = analysis.beats.times;
   generate.voice = analysis.voice_frames();
+  const ArticulationInput articulation = articulation_input(analysis);
+  if (r.articulate && !articulation.phones.empty()) generate.articulation = &articulation;
   const MotionSequence motion = generator.generate(analysis.frames, subtitles, generate, clock.start("generate"));
   write_motion(r.output_dir / "motion.npz", motion);
   wrote(r.output_dir / "motion.npz");
@@ -183,6 +194,10 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
       {"generate", {{"seed", r.generate.seed}, {"guidance", r.generate.guidance}, {"region_guidance", region_guidance},
                     {"steps", r.generate.steps}, {"jaw_follows_voice", r.generate.jaw_follows_voice},
                     {"jaw_live_voice", jaw_live},
+                    {"articulation", generate.articulation ? nlohmann::json{{"phonemes", articulation.phones.size()},
+                                                                            {"language", analysis.language},
+                                                                            {"unknown_words", analysis.unknown_words.size()}}
+                                                           : nlohmann::json(nullptr)},
                     {"overlap_frames", overlap},
                     {"windows", starts.size()},
                     {"seam", {{"joins", seam.joins}, {"seamless", seam.seamless()},

@@ -22,12 +22,14 @@
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/audio/vocal-activity.h"
 #include "think2sing/core/progress.h"
+#include "think2sing/lyrics/phoneme-timing.h"
 
 namespace t2s {
 
 struct AnalysisOptions {
   double fps = kDefaultMotionFps;              // motion frame rate of the frame features
   std::filesystem::path lyrics;                // .lrc/.srt (trusted) or .txt (aligned); empty: none
+  std::string language;                        // the lyrics' ISO 639-1 code for their phonemes; empty: detected
   std::filesystem::path accompaniment;         // beats from this file instead of the input
   // The voice: an isolated vocal stem feeds everything but the beats (it must last as long as
   // the input to within kStemDurationToleranceS); or, with separate_vocals, a vocal estimate of
@@ -54,6 +56,7 @@ struct AnalyzedLine {
   // In [0, 1]: how well an aligned line's syllables fit its stretch of singing (align_lyrics);
   // 1 for trusted timing (LRC/SRT, ASR) and untexted units.
   double confidence = 1.0;
+  std::vector<LyricWord> words;  // word times, when the lyrics had them (enhanced LRC, word-level SRT)
 };
 
 struct Analysis {
@@ -62,6 +65,11 @@ struct Analysis {
   double duration = 0.0;             // seconds (of the decoded signal)
   std::string lyrics_source = "none";  // "lrc", "srt", "aligned", "asr", "none"
   std::vector<AnalyzedLine> lines;
+  // The lyrics' phonemes, timed (lyrics/phoneme-timing.h), in `language` (ISO 639-1, detected
+  // unless given); words the G2P could not read are in unknown_words (and warned about).
+  std::string language;
+  std::vector<TimedPhone> phonemes;
+  std::vector<std::string> unknown_words;
   DescriptorThresholds thresholds;
   Beats beats;
   std::string beats_source = "mix";  // "mix" or "accompaniment"

@@ -28,6 +28,7 @@
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/core/progress.h"
 #include "think2sing/model/model-config.h"
+#include "think2sing/motion/articulation.h"
 #include "think2sing/motion/motion-file.h"
 #include "think2sing/subtitles/motion-subtitle.h"
 
@@ -60,6 +61,9 @@ struct GenerateOptions {
   // The song's beats (seconds, the mix's beat tracker: Analysis::beats): an arch-3 model reads
   // their phase (model/model-inputs.h); empty = no pulse (those channels zero). Earlier models ignore it.
   std::vector<double> beats = {};
+  // The lyrics' timed phonemes and sung lines (motion/articulation.h): the mouth sings the words
+  // over what Intensity2Motion and the jaw stage made; null = audio-only articulation. Not owned.
+  const ArticulationInput* articulation = nullptr;
 };
 
 // Soft limit of the generated neck pose per axis: values pass unchanged up to `knee` and are

@@ -22,9 +22,13 @@
 
 namespace t2s {
 
+struct Analysis;  // audio/analysis.h
+
 struct AnimateRequest {
   std::filesystem::path audio;
   std::filesystem::path lyrics;      // optional: .lrc/.srt/.txt
+  std::string language;              // the lyrics' ISO 639-1 code for their phonemes; empty = detected
+  bool articulate = true;            // the mouth sings the lyrics' phonemes (motion/articulation.h); false = audio only
   std::filesystem::path vocals;      // optional: isolated vocal stem for the analysis
   bool separate_vocals = false;      // AnalysisOptions::separate_vocals
   std::filesystem::path subtitles;   // optional: edited motion subtitles; skips reasoning
@@ -43,6 +47,9 @@ struct AnimateResult {
   nlohmann::json run;                        // the content of run.json
   double duration = 0.0;                     // seconds of audio
 };
+
+// The articulation layer's input from an analysis: its timed phonemes and its texted lines.
+ArticulationInput articulation_input(const Analysis& analysis);
 
 // The stages, in order, as named to `stage_progress` and in run.json's timings.
 inline const std::vector<std::string> kAnimateStages = {"analyze", "subtitles", "generate", "export", "video"};
