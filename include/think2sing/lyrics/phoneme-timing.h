@@ -40,7 +40,7 @@ struct PhonemeTrack {
 struct PhonemeTimingConfig {
   double consonant_s = 0.07;       // an onset or coda consonant's length ...
   double consonant_share = 0.35;   // ... at most this share of its syllable for all its consonants together
-  double min_syllable_s = 0.06;    // no syllable shorter
+  double min_syllable_s = 0.1;     // no syllable shorter (8 syllables a second is fast singing)
   double prior_weight = 0.1;       // weight of the duration prior against boundary evidence (chosen on the two
                                    // phone-labelled nitech recordings, plain lyrics: 0.1 / 0.3 / 0.6 / 1.0 put
                                    // 77 / 69 / 68 / 60 of their 107 vowels' centres on the right viseme)
