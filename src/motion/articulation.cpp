@@ -107,10 +107,11 @@ ArticulationTrack articulation_track(const ArticulationInput& in, const FrameFea
     for (const auto& l : in.lines) line_dist = std::min(line_dist, t < l.first ? l.first - t : t > l.second ? t - l.second : 0.0);
     tr.in_line[k] = static_cast<float>(std::clamp(1.0 - line_dist / c.rest_fade_s, 0.0, 1.0));
     while (first < in.phones.size() && in.phones[first].end < t - reach) ++first;
-    double w_sum = 0.0, lip_sum = 0.0;
+    double w_sum = 0.0, lip_sum = 0.0, nearest = reach;
     std::array<double, 7> acc{}, lip_acc{};
     for (std::size_t i = first; i < in.phones.size() && in.phones[i].start <= t + reach; ++i) {
       const TimedPhone& p = in.phones[i];
+      nearest = std::min(nearest, distance(t, p));
       const Target& g = kTargets[static_cast<std::size_t>(p.viseme)];
       const double fall = std::exp(-distance(t, p) / c.decay_s);
       const double a = p.vowel ? amp[i] : 1.0;
@@ -125,7 +126,9 @@ ArticulationTrack articulation_track(const ArticulationInput& in, const FrameFea
     const double cover = w_sum / (w_sum + c.rest_dominance);
     tr.coverage[k] = static_cast<float>(cover * std::max<double>(tr.in_line[k], 0.0));
     if (w_sum <= 0.0) continue;
-    tr.jaw_open[k] = static_cast<float>(acc[0] / w_sum * cover);
+    // between phones (a rest, a breath, after the line's last note) the closed mouth pulls too
+    const double rest = c.silence_dominance * (1.0 - std::exp(-nearest / c.decay_s));
+    tr.jaw_open[k] = static_cast<float>(acc[0] / (w_sum + rest) * cover);
     tr.seal[k] = static_cast<float>(lip_acc[1] / lip_sum);
     tr.funnel[k] = static_cast<float>(lip_acc[2] / lip_sum * cover);
     tr.pucker[k] = static_cast<float>(lip_acc[3] / lip_sum * cover);

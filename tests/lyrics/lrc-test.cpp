@@ -81,6 +81,7 @@ TEST(Lrc, ErrorsNameTheLine) {
   expect_error("[00:01.00]ok\nno tag here\n", "bad.lrc:2");
   expect_error("[00:01.00]ok\n[00:02.00\n", "bad.lrc:2");
   expect_error("[00:99.00]seconds out of range\n", "bad.lrc:1");
+  expect_error("[00:01.00]ok\n[00:05.00]<00:05.00>two <00:04.50>back\n", "bad.lrc:2: word time tag '<00:04.50>'");
 }
 
 TEST(LyricsFile, FormatFromExtensionOrContentAndNonUtf8Error) {

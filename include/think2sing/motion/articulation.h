@@ -7,8 +7,9 @@
 // lip actions (mouthClose as a share of the opening: the seal of /m b p/; mouthFunnel and
 // mouthPucker for rounded vowels and /ʃ r w/; mouthStretch for spread ones; mouthRollLower for
 // /f v/; mouthPress after a closure). Neighbouring phones blend by dominance (Cohen & Massaro):
-// a phone's pull decays exponentially with its distance in time, bilabials and labiodentals pull
-// the lips harder than vowels do, and a bilabial's frame nearest its middle is sealed whatever
+// a phone's pull decays exponentially with its distance in time, the closed mouth pulls in the
+// gaps between phones (so the jaw closes within ~0.1 s of a line's last note), bilabials and
+// labiodentals pull the lips harder than vowels do, and a bilabial's frame nearest its middle is sealed whatever
 // its neighbours ask. A vowel's opening grows with the voice's loudness and pitch in its line
 // (singers open wider on loud and high notes; docs/MODEL.md has the figures used).
 //
@@ -29,6 +30,7 @@ struct ArticulationConfig {
   double decay_s = 0.045;          // a phone's dominance falls by e over this distance
   double lip_dominance = 3.0;      // bilabials' and labiodentals' pull on the lips (vowels 1)
   double rest_dominance = 0.02;    // below this total pull the layer lets go (silence, unknown words)
+  double silence_dominance = 2.0;  // the closed mouth's pull between phones (x 1 - exp(-distance / decay_s))
   double rest_fade_s = 0.15;       // outside the lines the mouth closes over this
   double loud_gain = 0.45;         // a vowel's opening: x (1 - loud_gain + loud_gain * loudness share) ...
   double pitch_gain = 0.25;        // ... x (1 + pitch_gain * octaves above the line's median), clamped

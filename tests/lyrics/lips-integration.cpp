@@ -1,0 +1,79 @@
+// The mouth sings the words on real singing (tests/data/real, SOURCES.md): `think2sing animate`
+// with the nitech recordings' word-timed LRC and plain lyrics, scored by `think2sing lips` against
+// the phone labels their source ships (NAME.phones). Also the user errors of the lyrics' side.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test-support.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const fs::path kReal = fs::path(T2S_TEST_DATA) / "real";
+const std::string kBin = T2S_BINARY;
+
+json lips(const std::string& name, const std::string& lyrics, const std::string& extra = "") {
+  const fs::path out = t2s::test::scratch_dir("lips-" + name + "-" + fs::path(lyrics).extension().string().substr(1) + (extra.empty() ? "" : "-audio"));
+  const auto a = t2s::test::run_command(kBin + " -q animate '" + (kReal / (name + ".flac")).string() + "' --lyrics '" +
+                                        (kReal / lyrics).string() + "' --no-video " + extra + " -o '" + out.string() + "'");
+  EXPECT_EQ(a.exit_code, 0) << a.output;
+  const auto l = t2s::test::run_command(kBin + " lips '" + (out / "motion.npz").string() + "' --phones '" +
+                                        (kReal / (name + ".phones")).string() + "' --json '" + (out / "lips.json").string() + "'");
+  EXPECT_EQ(l.exit_code, 0) << l.output;
+  if (a.exit_code || l.exit_code) return {};
+  return json::parse(t2s::test::read_file(out / "lips.json"));
+}
+
+}  // namespace
+
+// Measured (docs/MODEL.md "The mouth sings the words"): 004 word-timed 16/18 closed, rounded/spread
+// 5.7, open/close 1.87; 007 2/2, 93, 2.32. The bounds leave room for a seed's difference only.
+TEST(RealLips, WordTimedSingingClosesOnBilabialsRoundsAndOpens) {
+  for (const std::string name : {"nitsong070_004_ja_acappella", "nitsong070_007_ja_acappella"}) {
+    const json m = lips(name, name + ".lrc");
+    ASSERT_FALSE(m.is_null());
+    EXPECT_GE(m["bilabial_closure"].get<double>(), 0.85) << name;
+    EXPECT_GE(m["rounded_spread"].get<double>(), 2.0) << name;
+    EXPECT_GE(m["open_close"].get<double>(), 1.5) << name;
+    EXPECT_GE(m["jaw_open_peak_median"].get<double>(), 0.3) << name;
+  }
+}
+
+TEST(RealLips, PlainLyricsStillSingAndTheAudioMouthDoesNot) {
+  const std::string name = "nitsong070_004_ja_acappella";
+  const json sung = lips(name, name + ".txt");
+  const json audio = lips(name, name + ".txt", "--audio-mouth");
+  ASSERT_FALSE(sung.is_null());
+  ASSERT_FALSE(audio.is_null());
+  EXPECT_GE(sung["bilabial_closure"].get<double>(), 0.7);
+  EXPECT_GE(sung["rounded_spread"].get<double>(), 2.0);
+  EXPECT_GE(sung["open_close"].get<double>(), 1.5);
+  // what the layer adds over the audio-driven mouth, measured on the same run
+  EXPECT_LT(audio["rounded_spread"].get<double>(), 1.0);
+  EXPECT_LT(audio["open_close"].get<double>(), 1.2);
+}
+
+TEST(LyricsErrors, AWordWithoutPhonemesWarnsByNameAndOutOfOrderWordTimesAreExit2) {
+  const fs::path dir = t2s::test::scratch_dir("lyrics-errors");
+  t2s::test::write_file(dir / "kanji.txt", "春が来た はるがきた\n");
+  const auto w = t2s::test::run_command(kBin + " analyze '" + (kReal / "nitsong070_007_ja_acappella.flac").string() +
+                                        "' --lyrics '" + (dir / "kanji.txt").string() + "' -o '" + (dir / "out").string() + "'");
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  EXPECT_NE(w.output.find("no phonemes for '春が来た'"), std::string::npos) << w.output;
+  const json a = json::parse(t2s::test::read_file(dir / "out" / "analysis.json"));
+  EXPECT_EQ(a["unknown_words"], json::array({"春が来た"}));
+  EXPECT_EQ(a["language"], "ja");
+  ASSERT_FALSE(a["phonemes"].empty());
+  for (const auto& p : a["phonemes"]) EXPECT_EQ(p["word"], 2);  // only the kana word has phonemes
+  t2s::test::write_file(dir / "back.lrc", "[00:01.00]<00:01.00>one <00:02.00>two\n[00:03.00]<00:03.50>three <00:03.20>four\n");
+  const auto e = t2s::test::run_command(kBin + " analyze '" + (kReal / "nitsong070_007_ja_acappella.flac").string() +
+                                        "' --lyrics '" + (dir / "back.lrc").string() + "' -o '" + (dir / "out2").string() + "'");
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+  EXPECT_NE(e.output.find("back.lrc:2: word time tag '<00:03.20>'"), std::string::npos) << e.output;
+  EXPECT_FALSE(fs::exists(dir / "out2" / "analysis.json"));
+}
