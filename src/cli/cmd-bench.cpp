@@ -3,7 +3,8 @@
 //   animate    wall time and real-time factor of `animate` on a song, with and without video
 //   render     preview renderer + encoder frames/s
 //   memory     peak RSS of `animate --no-video` on a 10-minute song (a child process)
-// The song is the bundled demo sung over and over to --duration seconds, or --song.
+// The song is the bundled demo sung over and over to --duration seconds with its lyrics repeated
+// (animate aligns them and sings their phonemes), or --song [--lyrics].
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <sys/resource.h>
@@ -22,6 +23,7 @@
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
 #include "think2sing/head/head-model.h"
+#include "think2sing/io/text-file.h"
 #include "think2sing/io/wav-file.h"
 #include "think2sing/model/generator.h"
 #include "think2sing/model/model-bundle.h"
@@ -39,6 +41,7 @@ struct BenchOptions {
   std::string what = "all";
   double seconds = 60.0;
   std::string song;
+  std::string lyrics;
   std::string model;
   std::string output;
   bool profile = false;
@@ -57,6 +60,20 @@ fs::path tiled_song(const fs::path& dir, double seconds) {
   song.resize(total);
   const fs::path p = dir / fmt::format("song-{:.0f}s.wav", seconds);
   write_wav(p, song, demo.sample_rate);
+  return p;
+}
+
+// The bundled song's lyrics once per whole or partial repetition of it in a song of `seconds`
+// (plain text: animate aligns them and times their phonemes, as for a user's lyrics).
+fs::path tiled_lyrics(const fs::path& dir, double seconds) {
+  const fs::path demo = fs::path(THINK2SING_SOURCE_DIR) / "data" / "demo";
+  const MonoAudio audio = read_mono_audio(demo / "daisy.flac");
+  const double length = static_cast<double>(audio.samples.size()) / audio.sample_rate;
+  const std::string text = read_text_file(demo / "daisy.txt");
+  std::string all;
+  for (double t = 0.0; t < seconds - 1.0; t += length) all += text + (text.empty() || text.back() == '\n' ? "" : "\n");
+  const fs::path p = dir / fmt::format("song-{:.0f}s.txt", seconds);
+  write_file_atomic(p, all);
   return p;
 }
 
@@ -122,6 +139,7 @@ void run_bench(const BenchOptions& o) {
     }
   } cleanup{dir};
   const fs::path song = o.song.empty() ? tiled_song(dir, o.seconds) : fs::path(o.song);
+  const fs::path lyrics = o.song.empty() ? tiled_lyrics(dir, o.seconds) : fs::path(o.lyrics);
   const ModelBundle bundle = resolve_model(o.model);
   const MachineInfo machine = describe_machine();
   nlohmann::json figures = {{"compute", build_info().substr(0, build_info().find('\n'))},
@@ -166,6 +184,7 @@ void run_bench(const BenchOptions& o) {
     for (bool video : {false, true}) {
       AnimateRequest r;
       r.audio = song;
+      r.lyrics = lyrics;
       r.model = o.model;
       r.video = video;
       r.output_dir = dir / (video ? "animate-video" : "animate");
@@ -197,7 +216,8 @@ void add_bench_command(CLI::App& root, CommandRegistry& registry) {
       ->check(CLI::IsMember({"all", "generator", "animate", "render", "memory"}));
   cmd->add_option("--duration", o->seconds, "Length of the test song (the bundled song repeated), seconds")
       ->check(CLI::Range(1.0, 7200.0));
-  cmd->add_option("--song", o->song, "Use this song instead of the repeated bundled one")->check(CLI::ExistingFile);
+  auto* song = cmd->add_option("--song", o->song, "Use this song instead of the repeated bundled one")->check(CLI::ExistingFile);
+  add_lyrics_option(cmd, &o->lyrics)->needs(song);  // the repeated bundled song brings its own
   cmd->add_flag("--profile", o->profile,
                  "Also profile the generator op by op (libtorch's profiler): self times and the share of the sgemm peak");
   add_model_option(cmd, &o->model);

@@ -56,7 +56,7 @@ struct AnalyzedLine {
   // In [0, 1]: how well an aligned line's syllables fit its stretch of singing (align_lyrics);
   // 1 for trusted timing (LRC/SRT, ASR) and untexted units.
   double confidence = 1.0;
-  std::vector<LyricWord> words;  // word times, when the lyrics had them (enhanced LRC, word-level SRT)
+  std::vector<LyricWord> words = {};  // word times, when the lyrics had them (enhanced LRC, word-level SRT)
 };
 
 struct Analysis {
