@@ -254,11 +254,14 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
       out.neck_pose[static_cast<std::size_t>(f) * 3 + j] = static_cast<float>(
           limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j], limits[j].knee, limits[j].limit));
   denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
-  if (options.jaw_follows_voice)
-    apply_jaw_voicing(out, jaw_voicing(features, options.voice), g.stats.motion_mean[static_cast<std::size_t>(E)]);
-  if (options.articulation)
+  JawVoicing voicing;
+  if (options.jaw_follows_voice) {
+    voicing = jaw_voicing(features, options.voice);
+    apply_jaw_voicing(out, voicing, g.stats.motion_mean[static_cast<std::size_t>(E)]);
+  }
+  if (options.articulation)  // gated by the jaw stage's voice envelope (none with --free-jaw)
     apply_articulation(out, articulation_track(*options.articulation, options.voice ? *options.voice : features,
-                                               out.frames(), out.fps));
+                                               out.frames(), out.fps, {}, voicing.loud));
   return out;
 }
 

@@ -14,28 +14,28 @@ namespace {
 
 // What one viseme asks of the mouth at full amplitude. jaw: ARKit JawOpen; seal: the share of the
 // opening the lips close; the rest: ARKit weights. Sung vowels open about twice as wide as spoken
-// ones (docs/MODEL.md, "A singer's amplitude"); consonants are brief constrictions.
+// ones (docs/MODEL.md, "The mouth sings the words"); consonants are brief constrictions that raise
+// the jaw between two vowels (alveolars and sibilants nearly shut it, velars less).
 struct Target {
   float jaw, seal, funnel, pucker, stretch, roll_lower, press;
 };
 constexpr std::array<Target, kNumVisemes> kTargets = {{
     /* sil */ {0.00f, 0.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.0f},
-    /* PP  */ {0.10f, 1.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.3f},
-    /* FF  */ {0.14f, 0.0f, 0.00f, 0.00f, 0.00f, 0.5f, 0.0f},
-    /* TH  */ {0.18f, 0.0f, 0.00f, 0.00f, 0.05f, 0.0f, 0.0f},
-    /* DD  */ {0.18f, 0.0f, 0.00f, 0.00f, 0.05f, 0.0f, 0.0f},
-    /* kk  */ {0.25f, 0.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.0f},
-    /* CH  */ {0.14f, 0.0f, 0.40f, 0.20f, 0.00f, 0.0f, 0.0f},
-    /* SS  */ {0.08f, 0.0f, 0.00f, 0.00f, 0.15f, 0.0f, 0.0f},
-    /* nn  */ {0.18f, 0.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.0f},
-    /* RR  */ {0.20f, 0.0f, 0.20f, 0.25f, 0.00f, 0.0f, 0.0f},
+    /* PP  */ {0.08f, 1.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.3f},
+    /* FF  */ {0.08f, 0.0f, 0.00f, 0.00f, 0.00f, 0.5f, 0.0f},
+    /* TH  */ {0.10f, 0.0f, 0.00f, 0.00f, 0.05f, 0.0f, 0.0f},
+    /* DD  */ {0.07f, 0.0f, 0.00f, 0.00f, 0.05f, 0.0f, 0.0f},
+    /* kk  */ {0.12f, 0.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.0f},
+    /* CH  */ {0.07f, 0.0f, 0.40f, 0.20f, 0.00f, 0.0f, 0.0f},
+    /* SS  */ {0.05f, 0.0f, 0.00f, 0.00f, 0.15f, 0.0f, 0.0f},
+    /* nn  */ {0.08f, 0.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.0f},
+    /* RR  */ {0.12f, 0.0f, 0.20f, 0.25f, 0.00f, 0.0f, 0.0f},
     /* aa  */ {0.70f, 0.0f, 0.00f, 0.00f, 0.00f, 0.0f, 0.0f},
     /* E   */ {0.45f, 0.0f, 0.00f, 0.00f, 0.15f, 0.0f, 0.0f},
     /* ih  */ {0.28f, 0.0f, 0.00f, 0.00f, 0.30f, 0.0f, 0.0f},
     /* oh  */ {0.50f, 0.0f, 0.55f, 0.30f, 0.00f, 0.0f, 0.0f},
     /* ou  */ {0.30f, 0.0f, 0.35f, 0.75f, 0.00f, 0.0f, 0.0f},
 }};
-
 bool lip_viseme(Viseme v) { return v == Viseme::kPP || v == Viseme::kFF; }
 
 // Per phone: how far its vowel opens (1 = the table), from the voice's loudness share within the
@@ -91,7 +91,9 @@ int find_channel(const MotionSequence& m, const char* name) {
 }  // namespace
 
 ArticulationTrack articulation_track(const ArticulationInput& in, const FrameFeatures& voice, std::size_t T, double fps,
-                                     const ArticulationConfig& c) {
+                                     const ArticulationConfig& c, const std::vector<float>& gate) {
+  if (!gate.empty() && gate.size() != T)
+    throw UserError("articulation: a gate of " + std::to_string(gate.size()) + " frames for " + std::to_string(T));
   ArticulationTrack tr;
   for (auto* v : {&tr.jaw_open, &tr.seal, &tr.funnel, &tr.pucker, &tr.stretch, &tr.roll_lower, &tr.press, &tr.coverage,
                   &tr.in_line})
@@ -115,7 +117,7 @@ ArticulationTrack articulation_track(const ArticulationInput& in, const FrameFea
       const Target& g = kTargets[static_cast<std::size_t>(p.viseme)];
       const double fall = std::exp(-distance(t, p) / c.decay_s);
       const double a = p.vowel ? amp[i] : 1.0;
-      const double w = fall;                                              // the jaw's dominance
+      const double w = fall * (p.vowel ? 1.0 : c.consonant_dominance);      // the jaw's dominance
       const double wl = fall * (lip_viseme(p.viseme) ? c.lip_dominance : 1.0);  // the lips'
       const std::array<double, 7> v = {g.jaw * a, g.seal, g.funnel, g.pucker, g.stretch, g.roll_lower, g.press};
       acc[0] += w * v[0];
@@ -128,7 +130,7 @@ ArticulationTrack articulation_track(const ArticulationInput& in, const FrameFea
     if (w_sum <= 0.0) continue;
     // between phones (a rest, a breath, after the line's last note) the closed mouth pulls too
     const double rest = c.silence_dominance * (1.0 - std::exp(-nearest / c.decay_s));
-    tr.jaw_open[k] = static_cast<float>(acc[0] / (w_sum + rest) * cover);
+    tr.jaw_open[k] = static_cast<float>(acc[0] / (w_sum + rest) * cover * (gate.empty() ? 1.0f : gate[k]));
     tr.seal[k] = static_cast<float>(lip_acc[1] / lip_sum);
     tr.funnel[k] = static_cast<float>(lip_acc[2] / lip_sum * cover);
     tr.pucker[k] = static_cast<float>(lip_acc[3] / lip_sum * cover);

@@ -1,5 +1,6 @@
 #include "think2sing/pipeline/animate-job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 
@@ -60,8 +61,13 @@ class StageClock {
 ArticulationInput articulation_input(const Analysis& analysis) {
   ArticulationInput in;
   in.phones = analysis.phonemes;
-  for (const auto& l : analysis.lines)
-    if (!l.text.empty()) in.lines.emplace_back(l.start, l.end);
+  for (const auto& l : analysis.lines) {
+    if (l.text.empty()) continue;
+    // a word-timed line is sung from its first word's time to its last word's end (an LRC line
+    // lasts until the next one starts, rests included)
+    const double end = !l.words.empty() && l.words.back().end > l.start ? std::min(l.end, l.words.back().end) : l.end;
+    in.lines.emplace_back(l.start, end);
+  }
   return in;
 }
 

@@ -31,13 +31,13 @@ json lips(const std::string& name, const std::string& lyrics, const std::string&
 
 }  // namespace
 
-// Measured (docs/MODEL.md "The mouth sings the words"): 004 word-timed 16/18 closed, rounded/spread
-// 5.7, open/close 1.87; 007 2/2, 93, 2.32. The bounds leave room for a seed's difference only.
+// Measured (docs/MODEL.md "The mouth sings the words"): 004 word-timed 17/18 closed, rounded/spread
+// 5.7, open/close 1.95; 007 2/2, 94, 2.39: the bars (closure 0.9, 2, 1.5).
 TEST(RealLips, WordTimedSingingClosesOnBilabialsRoundsAndOpens) {
   for (const std::string name : {"nitsong070_004_ja_acappella", "nitsong070_007_ja_acappella"}) {
     const json m = lips(name, name + ".lrc");
     ASSERT_FALSE(m.is_null());
-    EXPECT_GE(m["bilabial_closure"].get<double>(), 0.85) << name;
+    EXPECT_GE(m["bilabial_closure"].get<double>(), 0.9) << name;
     EXPECT_GE(m["rounded_spread"].get<double>(), 2.0) << name;
     EXPECT_GE(m["open_close"].get<double>(), 1.5) << name;
     EXPECT_GE(m["jaw_open_peak_median"].get<double>(), 0.3) << name;

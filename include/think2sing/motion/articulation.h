@@ -29,6 +29,7 @@ namespace t2s {
 struct ArticulationConfig {
   double decay_s = 0.045;          // a phone's dominance falls by e over this distance
   double lip_dominance = 3.0;      // bilabials' and labiodentals' pull on the lips (vowels 1)
+  double consonant_dominance = 2.0;  // a consonant's pull on the jaw (vowels 1): the jaw rises between syllables
   double rest_dominance = 0.02;    // below this total pull the layer lets go (silence, unknown words)
   double silence_dominance = 2.0;  // the closed mouth's pull between phones (x 1 - exp(-distance / decay_s))
   double rest_fade_s = 0.15;       // outside the lines the mouth closes over this
@@ -52,8 +53,12 @@ struct ArticulationTrack {
 };
 
 // `voice`: the voice's features on the motion's frames (a stem, the vocal estimate or the mix).
+// `gate`, when not empty (one value per frame in [0, 1]: the jaw stage's JawVoicing::loud), scales
+// the opening the layer asks for, so that the mouth stays shut where the jaw stage hears no voice
+// (a pause, an instrumental stretch a misaligned line covers).
 ArticulationTrack articulation_track(const ArticulationInput& input, const FrameFeatures& voice, std::size_t frames,
-                                     double fps, const ArticulationConfig& config = {});
+                                     double fps, const ArticulationConfig& config = {},
+                                     const std::vector<float>& gate = {});
 
 // Writes the track into the motion: jaw x rotation and the lip channels found by name (ARKit
 // spelling: mouthClose, mouthFunnel, mouthPucker, mouthStretchLeft/Right, mouthRollLower,
