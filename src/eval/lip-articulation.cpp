@@ -45,11 +45,6 @@ double target_of(PhoneClass c) {
 
 bool vowel(PhoneClass c) { return c != PhoneClass::kSilence && c != PhoneClass::kBilabial && c != PhoneClass::kConsonant; }
 
-int channel(const MotionSequence& m, const char* name) {
-  for (std::size_t k = 0; k < m.expression_names.size(); ++k)
-    if (m.expression_names[k] == name) return static_cast<int>(k);
-  return -1;
-}
 
 }  // namespace
 
@@ -113,7 +108,7 @@ std::vector<LabelledPhone> parse_phone_labels(std::string_view text, const std::
       throw InputError(source, "line " + std::to_string(n) + ": times '" + a + "' '" + b + "' are not numbers");
     }
     if (!std::isfinite(s) || !std::isfinite(e) || e < s)
-      throw InputError(source, "line " + std::to_string(n) + ": the phone ends before it starts");
+      throw InputError(source, "line " + std::to_string(n) + ": times must be finite with the end at or after the start");
     // full-context label: the current phone sits between '-' and '+'
     const auto minus = label.find('-'), plus = label.find('+');
     if (minus != std::string::npos && plus != std::string::npos && plus > minus) label = label.substr(minus + 1, plus - minus - 1);
@@ -129,7 +124,7 @@ std::vector<LabelledPhone> read_phone_labels(const std::filesystem::path& path, 
 LipMetrics lip_metrics(const MotionSequence& m, const std::vector<LabelledPhone>& phones) {
   const std::size_t T = m.frames();
   if (T == 0 || m.fps <= 0) throw UserError("lip metrics: the motion has no frames");
-  const int close = channel(m, "mouthClose"), funnel = channel(m, "mouthFunnel"), pucker = channel(m, "mouthPucker");
+  const int close = m.expression_index("mouthClose"), funnel = m.expression_index("mouthFunnel"), pucker = m.expression_index("mouthPucker");
   if (close < 0 || funnel < 0 || pucker < 0)
     throw UserError("lip metrics need the ARKit channels mouthClose, mouthFunnel, mouthPucker; this motion (head '" +
                     m.head_model + "') has none");

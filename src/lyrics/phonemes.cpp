@@ -39,6 +39,8 @@ char32_t next_code_point(std::string_view s, std::size_t& i) {
   return c;
 }
 
+constexpr std::size_t kMaxPhonesPerCharacter = 6;
+
 bool is_stress_mark(char32_t c) { return c == U'\u02C8' || c == U'\u02CC'; }
 
 enum class Kind { kNone, kVowel, kConsonant };
@@ -181,6 +183,14 @@ WordPhones phones_of(const std::string& word, const std::string& ipa) {
     else token += c;
   }
   flush();
+  // A script the voice lacks is spelled out letter by letter ("letter two d three zero ..."): far more
+  // phones than characters is not a reading of the word.
+  std::size_t characters = 0;
+  for (std::size_t i = 0; i < word.size();) {
+    next_code_point(word, i);
+    ++characters;
+  }
+  if (w.phones.size() > kMaxPhonesPerCharacter * characters) w.known = false;
   if (!w.known || w.phones.empty()) {
     w.known = false;
     w.phones.clear();

@@ -82,11 +82,6 @@ std::vector<double> amplitudes(const ArticulationInput& in, const FrameFeatures&
 
 double distance(double t, const TimedPhone& p) { return t < p.start ? p.start - t : t > p.end ? t - p.end : 0.0; }
 
-int find_channel(const MotionSequence& m, const char* name) {
-  for (std::size_t k = 0; k < m.expression_names.size(); ++k)
-    if (m.expression_names[k] == name) return static_cast<int>(k);
-  return -1;
-}
 
 }  // namespace
 
@@ -152,10 +147,10 @@ void apply_articulation(MotionSequence& m, const ArticulationTrack& tr) {
   const std::size_t T = m.frames();
   if (tr.jaw_open.size() != T)
     throw UserError("articulation: " + std::to_string(tr.jaw_open.size()) + " frames for a motion of " + std::to_string(T));
-  const int close = find_channel(m, "mouthClose"), funnel = find_channel(m, "mouthFunnel"),
-            pucker = find_channel(m, "mouthPucker"), stretch_l = find_channel(m, "mouthStretchLeft"),
-            stretch_r = find_channel(m, "mouthStretchRight"), roll = find_channel(m, "mouthRollLower"),
-            press_l = find_channel(m, "mouthPressLeft"), press_r = find_channel(m, "mouthPressRight");
+  const int close = m.expression_index("mouthClose"), funnel = m.expression_index("mouthFunnel"),
+            pucker = m.expression_index("mouthPucker"), stretch_l = m.expression_index("mouthStretchLeft"),
+            stretch_r = m.expression_index("mouthStretchRight"), roll = m.expression_index("mouthRollLower"),
+            press_l = m.expression_index("mouthPressLeft"), press_r = m.expression_index("mouthPressRight");
   const std::size_t E = m.num_expressions;
   for (std::size_t k = 0; k < T; ++k) {
     const float c = tr.coverage[k], rest = tr.in_line[k];

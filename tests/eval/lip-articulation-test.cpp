@@ -55,11 +55,7 @@ TEST(LipMetrics, AConstantMouthFailsAndASingingOnePasses) {
   // now sing it: closures on /m/, open /a/, rounded /u o/
   MotionSequence m = still(0.0f);
   const std::size_t E = m.num_expressions;
-  auto ch = [&](const char* n) {
-    for (std::size_t k = 0; k < E; ++k)
-      if (m.expression_names[k] == n) return k;
-    return E;
-  };
+  auto ch = [&](const char* n) { return static_cast<std::size_t>(m.expression_index(n)); };
   const auto p = phones();
   for (std::size_t k = 0; k < m.frames(); ++k) {
     const double t = double(k) / m.fps;

@@ -446,7 +446,8 @@ std::vector<Case> cases() {
   lyrics("lrc-offset-overflow", "in.lrc", text("in.lrc", "[offset:+99999999999999999999999]\n[00:01.00]y\n[00:02.00]z\n"), 2, "out of range");
   lyrics("lrc-offset-negative-huge", "in.lrc", text("in.lrc", "[offset:-9223372036854775807]\n[00:01.00]y\n"), 2, "out of range");
   lyrics("lrc-times-after-the-song", "in.lrc", text("in.lrc", "[59:00.00]x\n[59:30.00]y\n"), 0, "");
-  lyrics("lrc-reversed-word-times", "in.lrc", text("in.lrc", "[00:01.00]<00:02.50>a <00:01.20>b <00:02.00>c\n[00:02.80]\n"), 0, "");
+  lyrics("lrc-reversed-word-times", "in.lrc", text("in.lrc", "[00:01.00]<00:02.50>a <00:01.20>b <00:02.00>c\n[00:02.80]\n"), 2,
+         "in.lrc:1: word time tag '<00:01.20>' is earlier than the one before it");
   lyrics("lrc-reversed-lines", "in.lrc", text("in.lrc", "[00:02.50]last\n[00:01.00]first\n[00:00.20]zero\n"), 0, "");
   lyrics("lrc-empty", "in.lrc", text("in.lrc", ""), 0, "");
   lyrics("srt-reversed-interval", "in.srt", text("in.srt", "1\n00:00:02,000 --> 00:00:01,000\nhello\n\n"), 2, "end time is before start time");
@@ -490,6 +491,28 @@ std::vector<Case> cases() {
          return std::string(b);
        }), 0, "");
   subs("subtitles-garbage", "<<<>>> --> ;;;\n", 2, "in.srt:1: bad start time");
+
+  // ---- lyrics the G2P cannot read: a warning that names the words, and the analysis all the same
+  // (private-use characters: espeak-ng reads nothing of them; it reads emoji by name)
+  c.push_back(Case{"lyrics-without-phonemes", text("in.txt", "\xEE\x80\x80\xEE\x80\x81 la\n"),
+                   "analyze {d}/ok.wav --lyrics {d}/in.txt -o {o}", 0, "", kAnalysisFiles, "", 120.0, "no phonemes for"});
+
+  // ---- phone labels (think2sing lips)
+  auto labels = [&](std::string id, Bytes bytes, int code, std::string error, bool names = true) {
+    c.push_back(Case{id, [bytes, names](const fs::path& d) {
+                       write(d / "ok.npz", npz_bytes(names ? motion_arrays() : without(motion_arrays(), "expression_names")));
+                       write(d / "in.phones", bytes);
+                     },
+                     "lips {d}/ok.npz --phones {d}/in.phones --json {o}/lips.json", code, std::move(error),
+                     code == 0 ? std::vector<std::string>{"lips.json"} : std::vector<std::string>{}, "", 120.0, ""});
+  };
+  labels("phones-two-fields", "0.1 0.2\n", 2, "in.phones': line 1: expected 'start end phone'");
+  labels("phones-not-numbers", "0.1 0.2 a\n0.2 x b\n", 2, "line 2: times '0.2' 'x' are not numbers");
+  labels("phones-end-before-start", "0.5 0.2 a\n", 2, "line 1: times must be finite with the end at or after the start");
+  labels("phones-nan", "nan 0.2 a\n", 2, "line 1: times must be finite");
+  labels("phones-binary", Bytes("\x00\xff\xfe\x01", 4), 2, "in.phones");
+  labels("phones-empty", "", 0, "");
+  labels("phones-motion-without-arkit-names", "0.1 0.2 a\n", 2, "lip metrics need the ARKit channels", false);
 
   // ---- motion .npz (annotate and export)
   auto motion = [&](std::string id, std::function<Bytes()> bytes, int code, std::string error, const std::string& args = kAnnotate) {

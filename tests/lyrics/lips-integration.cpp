@@ -8,6 +8,7 @@
 #include <string>
 
 #include "test-support.h"
+#include "think2sing/motion/motion-file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -76,4 +77,44 @@ TEST(LyricsErrors, AWordWithoutPhonemesWarnsByNameAndOutOfOrderWordTimesAreExit2
   EXPECT_EQ(e.exit_code, 2) << e.output;
   EXPECT_NE(e.output.find("back.lrc:2: word time tag '<00:03.20>'"), std::string::npos) << e.output;
   EXPECT_FALSE(fs::exists(dir / "out2" / "analysis.json"));
+}
+
+// The subtitles keep the mouth's expression on top of the articulation: the same word-timed real
+// line with `mouth: smile strongly` and with `mouth: frown strongly` over its second line.
+TEST(RealLips, SubtitlesStillSmileOrFrownWhileTheMouthSings) {
+  const std::string name = "nitsong070_007_ja_acappella";
+  const fs::path dir = t2s::test::scratch_dir("lips-smile");
+  double expression[2] = {0.0, 0.0};
+  const char* asked[2] = {"smile strongly", "frown strongly"};
+  for (int i = 0; i < 2; ++i) {
+    const fs::path srt = dir / (std::string(i ? "frown" : "smile") + ".srt");
+    t2s::test::write_file(srt, std::string("1\n00:00:10,250 --> 00:00:19,270\nmouth: ") + asked[i] + "\n");
+    const fs::path out = dir / (i ? "frown" : "smile");
+    const auto a = t2s::test::run_command(kBin + " -q animate '" + (kReal / (name + ".flac")).string() + "' --lyrics '" +
+                                          (kReal / (name + ".lrc")).string() + "' --subtitles '" + srt.string() +
+                                          "' --no-video -o '" + out.string() + "'");
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    const t2s::MotionSequence m = t2s::read_motion(out / "motion.npz");
+    const int sl = m.expression_index("mouthSmileLeft"), sr = m.expression_index("mouthSmileRight"),
+              fl = m.expression_index("mouthFrownLeft"), fr = m.expression_index("mouthFrownRight");
+    ASSERT_TRUE(sl >= 0 && sr >= 0 && fl >= 0 && fr >= 0);
+    int n = 0;
+    for (std::size_t k = 0; k < m.frames(); ++k) {
+      const double t = double(k) / m.fps;
+      if (t < 11.0 || t > 18.5) continue;
+      const float* e = m.expression.data() + k * m.num_expressions;
+      expression[i] += 0.5 * (e[sl] + e[sr]) - 0.5 * (e[fl] + e[fr]);
+      ++n;
+    }
+    expression[i] /= n;
+    // and the mouth still sings under either
+    const auto l = t2s::test::run_command(kBin + " lips '" + (out / "motion.npz").string() + "' --phones '" +
+                                          (kReal / (name + ".phones")).string() + "' --json '" + (out / "lips.json").string() + "'");
+    ASSERT_EQ(l.exit_code, 0) << l.output;
+    const json lips = json::parse(t2s::test::read_file(out / "lips.json"));
+    EXPECT_GE(lips["rounded_spread"].get<double>(), 2.0) << asked[i];
+    EXPECT_GE(lips["open_close"].get<double>(), 1.5) << asked[i];
+  }
+  RecordProperty("smile_minus_frown", std::to_string(expression[0] - expression[1]));
+  EXPECT_GE(expression[0] - expression[1], 0.3);
 }

@@ -41,6 +41,11 @@ TEST(Phonemes, JapaneseKanaAreReadAndKanjiAreNot) {
   EXPECT_EQ(words[0].phones[3].viseme, Viseme::kOU);  // the u of "ru"
   EXPECT_FALSE(words[1].known);  // espeak-ng switches language for a kanji: no phonemes here
   EXPECT_TRUE(words[1].phones.empty());
+  // Tifinagh under English: spelled out as "letter 2d30 ...", not read
+  const auto spelled = phonemize_line("\xE2\xB4\xB0\xE2\xB5\xA3\xE2\xB5\x93\xE2\xB5\x8D hello", "en");
+  ASSERT_EQ(spelled.size(), 2u);
+  EXPECT_FALSE(spelled[0].known);
+  EXPECT_TRUE(spelled[1].known);
 }
 
 TEST(Phonemes, OtherLanguagesAndFallbacks) {

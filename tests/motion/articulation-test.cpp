@@ -9,18 +9,12 @@
 namespace t2s {
 namespace {
 
-int channel(const MotionSequence& m, const std::string& name) {
-  for (std::size_t k = 0; k < m.expression_names.size(); ++k)
-    if (m.expression_names[k] == name) return static_cast<int>(k);
-  return -1;
-}
-
 // 3 s of the built-in head's motion, the generator's jaw at a constant 0.05 rad and a smile.
 MotionSequence motion() {
   auto head = load_head_model("t2s-head-v1");
   MotionSequence m = MotionSequence::zeros(90, head->num_expressions(), 30.0f, head->id());
   m.expression_names = head->expression_names();
-  const int smile = channel(m, "mouthSmileLeft");
+  const int smile = m.expression_index("mouthSmileLeft");
   for (std::size_t k = 0; k < m.frames(); ++k) {
     m.jaw_pose[3 * k] = 0.05f;
     m.expression[k * m.num_expressions + static_cast<std::size_t>(smile)] = 0.4f;
@@ -52,7 +46,7 @@ TEST(Articulation, BilabialsSealVowelsOpenRoundedVowelsPuckerAndTheMouthRestsOut
   apply_articulation(m, tr);
   const std::size_t E = m.num_expressions;
   auto open = [&](std::size_t k) { return m.jaw_pose[3 * k] / kLiveLinkJawOpenRadians; };
-  auto w = [&](std::size_t k, const char* name) { return m.expression[k * E + static_cast<std::size_t>(channel(m, name))]; };
+  auto w = [&](std::size_t k, const char* name) { return m.expression[k * E + static_cast<std::size_t>(m.expression_index(name))]; };
   // the /m/ at 1.2-1.27 s: frame 37 (1.233 s) sealed: mouthClose equals the opening
   EXPECT_NEAR(open(37) - w(37, "mouthClose"), 0.0, 1e-5);
   EXPECT_GT(open(37), 0.0f);

@@ -4,8 +4,9 @@
 // Grapheme to phoneme: espeak-ng (libespeak-ng, Debian's espeak-ng-data: ~100 languages), word by
 // word, in IPA. A language espeak-ng has no voice for falls back to one whose spelling reads alike
 // (Tagalog and Malay -> Indonesian); an unknown language to English. A word espeak-ng cannot read
-// in the language asked (it switches language for it: kanji under Japanese, or no letter it
-// knows) gets no phonemes and `known = false`; callers warn naming it and leave its articulation
+// in the language asked (it switches language for it: kanji under Japanese; it reads nothing of it;
+// or it spells it out letter by letter, more than 6 phones a character: a script the voice lacks)
+// gets no phonemes and `known = false`; callers warn naming it and leave its articulation
 // to the audio.
 //
 // Visemes: the 15 of the MPEG-4 / Oculus LipSync set (sil, PP, FF, TH, DD, kk, CH, SS, nn, RR, aa,

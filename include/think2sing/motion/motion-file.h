@@ -27,6 +27,12 @@ struct MotionSequence {
   std::vector<std::string> expression_names;  // empty or E names
 
   std::size_t frames() const { return jaw_pose.size() / 3; }
+  // The coefficient named `name` (ARKit spelling for the built-in head), or -1 (unnamed or absent).
+  int expression_index(const std::string& name) const {
+    for (std::size_t k = 0; k < expression_names.size(); ++k)
+      if (expression_names[k] == name) return static_cast<int>(k);
+    return -1;
+  }
   double duration() const { return fps > 0 ? static_cast<double>(frames()) / fps : 0.0; }
   // An all-zero (neutral) sequence of T frames.
   static MotionSequence zeros(std::size_t frames, std::size_t num_expressions, float fps, std::string head_model);
