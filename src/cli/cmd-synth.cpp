@@ -12,7 +12,7 @@ struct SynthOptions {
   int songs = 12;
   int singers = 8;
   std::uint64_t seed = 0;
-  bool lyric_disjoint = false;
+  bool lyric_disjoint = true;  // the default since issue 39: no evaluation a user runs is inflated by shared lines
   std::string lines = "14-20";
   std::string output;
 };
@@ -46,9 +46,10 @@ void add_synth_command(CLI::App& root, CommandRegistry& registry) {
   cmd->add_option("--songs", o->songs, "Number of songs")->check(CLI::Range(1, 100000));
   cmd->add_option("--singers", o->singers, "Number of distinct synthetic singers")->check(CLI::Range(1, 1000));
   add_seed_option(cmd, &o->seed);
-  cmd->add_flag("--lyric-disjoint", o->lyric_disjoint,
-                "Test songs (every 10th by seed) sing only held-out lyric lines that no training song sings; "
-                "meta.json records the split and `dataset build` keeps it");
+  cmd->add_flag("--lyric-disjoint,!--lyric-overlap", o->lyric_disjoint,
+                "Test songs (every 10th by seed, at least one of two or more) sing only held-out lyric lines that no "
+                "training song sings; meta.json records the split and `dataset build` keeps it (the default; "
+                "--lyric-overlap: every song draws from the whole bank and `dataset build` splits by song)");
   cmd->add_option("--lines-per-song", o->lines, "Lines per song, MIN-MAX (shorter songs for quick experiments)")->capture_default_str();
   add_output_option(cmd, &o->output, "corpus directory");
   registry.add(cmd, [o] { run_synth(*o); });

@@ -38,7 +38,17 @@ std::uint64_t song_seed(std::uint64_t seed, int index) {
 }
 
 // Lyric-disjoint corpora: every 10th song by its seed is a test song.
-bool lyric_test_song(std::uint64_t seed, int index) { return song_seed(seed ^ 0x7E57ull, index) % 10 == 0; }
+bool hashed_test_song(std::uint64_t seed, int index) { return song_seed(seed ^ 0x7E57ull, index) % 10 == 0; }
+
+// A lyric-disjoint corpus's test songs: every 10th by the seed's hash; when none of a corpus of two
+// or more songs is one, its first song (so that a small corpus still has a held-out song).
+bool lyric_test_song(std::uint64_t seed, int index, int songs) {
+  if (hashed_test_song(seed, index)) return true;
+  if (index != 0 || songs < 2) return false;
+  for (int i = 1; i < songs; ++i)
+    if (hashed_test_song(seed, i)) return false;
+  return true;
+}
 
 // min..max lines (14-20 by default) with an emotional arc: a main emotion, a contrasting one, and neutral verses.
 // `part`: 0 = the whole bank, 1 = only held-out lines, 2 = only the others.
@@ -102,7 +112,7 @@ void write_clip(const CorpusOptions& o, int index, const std::map<std::string, P
   fs::remove_all(tmp_dir);
   fs::create_directories(tmp_dir);
 
-  const bool test_song = o.lyric_disjoint && lyric_test_song(o.seed, index);
+  const bool test_song = o.lyric_disjoint && lyric_test_song(o.seed, index, o.songs);
   auto lines = choose_lines(rng, o.lyric_disjoint ? (test_song ? 1 : 2) : 0, o.min_lines, o.max_lines);
   ScoreStyle style;
   style.transpose = singer.transpose;

@@ -32,7 +32,7 @@ class Corpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root = test::shared_test_data("corpus-integration",
-                                  {"synth --songs 12 --seed 5 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data",
+                                  {"synth --songs 12 --seed 5 --lyric-overlap -o {root}/corpus", "dataset build {root}/corpus -o {root}/data",
                                    "dataset stats {root}/data -o {root}/stats"},
                                   &setup_error);
     if (setup_error.empty()) stats = nlohmann::json::parse(test::read_file(root / "stats" / "stats.json"));
@@ -81,7 +81,7 @@ TEST_F(Corpus, StatsShowTheCoverageThePaperNeeds) {
 
 TEST_F(Corpus, SameSeedGivesByteIdenticalFiles) {
   auto again = test::scratch_dir("corpus-again");
-  auto r = test::run_think2sing("-q synth --songs 2 --seed 5 -o " + again.string());
+  auto r = test::run_think2sing("-q synth --songs 2 --seed 5 --lyric-overlap -o " + again.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* clip : {"song-0000", "song-0001"}) {
     for (const char* file : {"motion.npz", "lyrics.lrc"}) {
@@ -90,7 +90,7 @@ TEST_F(Corpus, SameSeedGivesByteIdenticalFiles) {
   }
   // A different seed gives a different corpus.
   auto other = test::scratch_dir("corpus-other");
-  r = test::run_think2sing("-q synth --songs 1 --seed 6 -o " + other.string());
+  r = test::run_think2sing("-q synth --songs 1 --seed 6 --lyric-overlap -o " + other.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(test::read_file(root / "corpus/song-0000/lyrics.lrc"), test::read_file(other / "song-0000/lyrics.lrc"));
 }
@@ -325,6 +325,35 @@ TEST(LyricDisjointCorpus, NoTestLineIsSungInTraining) {
   // the index's split is the corpus' own
   const auto test = dataset_clips(root / "data", "test");
   EXPECT_EQ(test.size(), test_songs);
+}
+
+// Issue 39: `synth` without a flag is lyric-disjoint (it put 4 test lines of `--songs 40 --seed 5150`
+// into training when it was not), and a small corpus still holds out a song.
+TEST(LyricDisjointCorpus, IsTheDefaultAndASmallCorpusHoldsOutASong) {
+  const fs::path root = test::scratch_dir("default-split");
+  const auto r = test::run_think2sing("-q synth --songs 4 --seed 5150 --lines-per-song 4-5 -o " + (root / "corpus").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::set<std::string> train_lines, test_lines;
+  int test_songs = 0;
+  for (const auto& clip : fs::directory_iterator(root / "corpus")) {
+    if (!fs::exists(clip.path() / "meta.json")) continue;
+    const auto meta = nlohmann::json::parse(test::read_file(clip.path() / "meta.json"));
+    ASSERT_TRUE(meta.contains("split")) << clip.path();
+    const bool test = meta["split"] == "test";
+    test_songs += test;
+    for (const auto& l : meta.at("lines")) (test ? test_lines : train_lines).insert(l.at("text").get<std::string>());
+  }
+  EXPECT_GE(test_songs, 1);
+  EXPECT_LT(test_songs, 4);
+  ASSERT_FALSE(test_lines.empty());
+  for (const auto& l : test_lines) EXPECT_EQ(train_lines.count(l), 0u) << "'" << l << "' is sung in training too";
+  // --lyric-overlap turns it off: no split recorded
+  const auto o = test::run_think2sing("-q synth --songs 1 --seed 5150 --lines-per-song 4-5 --lyric-overlap -o " +
+                                      (root / "overlap").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  for (const auto& clip : fs::directory_iterator(root / "overlap"))
+    if (fs::exists(clip.path() / "meta.json"))
+      EXPECT_FALSE(nlohmann::json::parse(test::read_file(clip.path() / "meta.json")).contains("split"));
 }
 
 }  // namespace

@@ -139,7 +139,7 @@ TEST(CrashSafety, AnimateKilledAtRandomPointsLeavesCompleteOrAbsentOutputs) {
 
 TEST(CrashSafety, DatasetBuildKilledThenRerunResumes) {
   std::string error;
-  const fs::path corpus = test::shared_test_data("crash-corpus", {"synth --songs 6 --seed 11 --lines-per-song 6-9 -o {root}/corpus"}, &error) / "corpus";
+  const fs::path corpus = test::shared_test_data("crash-corpus", {"synth --songs 6 --seed 11 --lines-per-song 6-9 --lyric-overlap -o {root}/corpus"}, &error) / "corpus";
   ASSERT_TRUE(error.empty()) << error;
   const fs::path dir = test::scratch_dir("crash-dataset");
   const std::string common = "--threads 1 -q dataset build " + corpus.string() + " -o ";
@@ -179,7 +179,7 @@ TEST(CrashSafety, DatasetBuildKilledThenRerunResumes) {
 TEST(CrashSafety, TrainKilledAfterACheckpointResumesAndRefusesBadCheckpoints) {
   std::string error;
   const fs::path root = test::shared_test_data(
-      "crash-train-data", {"synth --songs 3 --seed 11 --lines-per-song 6-9 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
+      "crash-train-data", {"synth --songs 3 --seed 11 --lines-per-song 6-9 --lyric-overlap -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, &error);
   ASSERT_TRUE(error.empty()) << error;
   const fs::path data = root / "data";
   const fs::path dir = test::scratch_dir("crash-train");

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 // Three synthetic songs of another seed than the default model's corpus, made once per binary.
 fs::path eval_corpus(std::string* error) {
   return test::shared_test_data(
-      "eval-corpus", {"synth --songs 3 --seed 41 --lines-per-song 6-9 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, error);
+      "eval-corpus", {"synth --songs 3 --seed 41 --lines-per-song 6-9 --lyric-overlap -o {root}/corpus", "dataset build {root}/corpus -o {root}/data"}, error);
 }
 
 TEST(EvalCommand, WritesThePaperTableWithMeanGtAndModelRows) {

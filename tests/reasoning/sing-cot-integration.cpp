@@ -30,7 +30,7 @@ class SingCotCorpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root = test::shared_test_data("sing-cot-integration",
-                                  {"synth --songs 24 --seed 11 --lines-per-song 6-9 -o {root}/corpus", "dataset build {root}/corpus -o {root}/data",
+                                  {"synth --songs 24 --seed 11 --lines-per-song 6-9 --lyric-overlap -o {root}/corpus", "dataset build {root}/corpus -o {root}/data",
                                    "index build {root}/data"},
                                   &setup_error);
   }

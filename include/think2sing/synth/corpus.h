@@ -18,9 +18,11 @@ struct CorpusOptions {
   int singers = 8;
   std::uint64_t seed = 0;
   int threads = 2;
-  // Lyric-disjoint split: every 10th song (by its seed) is a test song and sings only the lines of the
-  // bank's held-out fifth (held_out_line), every other song only the rest; meta.json records the split,
-  // which `dataset build` keeps. Off: every song draws from the whole bank, the builder splits by song.
+  // Lyric-disjoint split: every 10th song (by its seed; the first song when no song of a corpus of two
+  // or more is one) is a test song and sings only the lines of the bank's held-out fifth
+  // (held_out_line), every other song only the rest; meta.json records the split, which `dataset build`
+  // keeps. Off: every song draws from the whole bank, the builder splits by song. `think2sing synth`
+  // turns it on unless --lyric-overlap is given.
   bool lyric_disjoint = false;
   int min_lines = 14, max_lines = 20;  // lines per song (each 2-5 s sung, plus rests)
   std::filesystem::path output;
