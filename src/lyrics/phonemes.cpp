@@ -3,6 +3,7 @@
 #include <espeak-ng/speak_lib.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 
@@ -19,7 +20,9 @@ std::mutex& espeak_mutex() {
 // Initialises espeak-ng once (synchronous, no audio device); throws when its data is missing.
 void ensure_espeak() {
   static bool ok = [] {
-    return espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT) > 0;
+    const bool started = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT) > 0;
+    if (started) std::atexit([] { espeak_Terminate(); });  // frees its tables (LeakSanitizer counts them otherwise)
+    return started;
   }();
   if (!ok)
     throw InternalError("espeak-ng could not be initialised: is espeak-ng-data installed (scripts/setup.sh)?");

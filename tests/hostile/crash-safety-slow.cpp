@@ -106,7 +106,8 @@ TEST(CrashSafety, AnimateKilledAtRandomPointsLeavesCompleteOrAbsentOutputs) {
   const double full = std::min(first, second);
   const auto reference = test::files_under(dir / "reference");
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> when(0.05 * full, 0.8 * full);  // a run may be faster still
+  // a run may be faster still: under ctest -j2 a killed run finished in under 0.8 of the shorter reference
+  std::uniform_real_distribution<double> when(0.05 * full, 0.6 * full);
   int killed = 0, temps_seen = 0;
   for (int k = 0; k < kKills; ++k) {
     const fs::path out = dir / ("run" + std::to_string(k));
