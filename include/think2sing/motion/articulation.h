@@ -27,7 +27,9 @@
 namespace t2s {
 
 struct ArticulationConfig {
-  double decay_s = 0.045;          // a phone's dominance falls by e over this distance
+  double decay_s = 0.035;          // a phone's dominance falls by e over this distance (0.045 / 0.035 / 0.028 on
+                                   // nitsong004 word-timed: dips per boundary 0.66 / 0.70 / 0.77, p95 per-frame JawOpen
+                                   // step 0.10 / 0.125 / 0.14; the middle one kept)
   double lip_dominance = 3.0;      // bilabials' and labiodentals' pull on the lips (vowels 1)
   double consonant_dominance = 2.0;  // a consonant's pull on the jaw (vowels 1): the jaw rises between syllables
   double rest_dominance = 0.02;    // below this total pull the layer lets go (silence, unknown words)
