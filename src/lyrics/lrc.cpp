@@ -71,9 +71,15 @@ std::string parse_words(std::string_view text, double line_start, std::vector<Ly
       if (close != std::string_view::npos && text[close] == '<') close = std::string_view::npos;
       double t;
       if (close != std::string_view::npos && parse_lrc_time(text.substr(pos + 1, close - pos - 1), &t)) {
-        if (any_tag && t + 0.005 < seg_start)
-          fail(source, line_no, "word time tag '" + std::string(text.substr(pos, close - pos + 1)) +
-                                    "' is earlier than the one before it: word times must not go back");
+        // A tag must not go back from the one before it, nor from the line's time when words come
+        // before it (they start there); within 5 ms it is taken as equal, so that stored times never
+        // go back and write_lrc's rounding keeps them in order.
+        const bool words_before = !collapse_whitespace(segment).empty();
+        if ((any_tag || words_before) && t + 0.005 < seg_start)
+          fail(source, line_no, "word time tag '" + std::string(text.substr(pos, close - pos + 1)) + "' is earlier than " +
+                                    (any_tag ? "the one before it" : "its line's time, where the words before it start") +
+                                    ": word times must not go back");
+        if (any_tag || words_before) t = std::max(t, seg_start);
         any_tag = true;
         flush(t);
         seg_start = t;
@@ -189,7 +195,9 @@ TimedLyrics parse_lrc(std::string_view text, const std::string& source) {
     }
     for (auto& w : line.words) {
       w.start = shift(w.start);
-      w.end = w.end < 0 ? end : shift(w.end);
+      // a word without an end tag ends with its line, and never before it starts (so that write_lrc
+      // writes no time going back: a word may start after its line's end)
+      w.end = w.end >= 0 ? shift(w.end) : end < 0 ? -1.0 : std::max(end, w.start);
     }
     line.end = end;
     out.lines.push_back(std::move(line));

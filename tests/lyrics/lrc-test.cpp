@@ -82,6 +82,21 @@ TEST(Lrc, ErrorsNameTheLine) {
   expect_error("[00:01.00]ok\n[00:02.00\n", "bad.lrc:2");
   expect_error("[00:99.00]seconds out of range\n", "bad.lrc:1");
   expect_error("[00:01.00]ok\n[00:05.00]<00:05.00>two <00:04.50>back\n", "bad.lrc:2: word time tag '<00:04.50>'");
+  expect_error("[00:05.00]words <00:04.00>first tag before the line\n", "bad.lrc:1: word time tag '<00:04.00>' is earlier "
+                                                                         "than its line's time");
+}
+
+TEST(Lrc, WordTimesNeverGoBackOnceParsedOrWritten) {
+  // a tag 3 ms back is taken as equal; a tag before the line with no words before it is kept
+  const auto a = parse_lrc("[00:02.00]<00:01.99>one <00:03.000>two <00:02.997>three\n[00:05.00]\n", "a.lrc");
+  ASSERT_EQ(a.lines[0].words.size(), 3u);
+  EXPECT_DOUBLE_EQ(a.lines[0].words[0].start, 1.99);
+  EXPECT_DOUBLE_EQ(a.lines[0].words[2].start, 3.0);
+  // a word starting after its line's end ends where it starts (fuzz finding): what write_lrc writes parses
+  const auto b = parse_lrc("[00:01.00]<00:01.00>a <01:04.40>late\n[00:06.00]next\n", "b.lrc");
+  EXPECT_DOUBLE_EQ(b.lines[0].words[1].end, 64.4);
+  EXPECT_NO_THROW(parse_lrc(write_lrc(b), "written.lrc"));
+  EXPECT_NO_THROW(parse_lrc(write_lrc(a), "written.lrc"));
 }
 
 TEST(LyricsFile, FormatFromExtensionOrContentAndNonUtf8Error) {
