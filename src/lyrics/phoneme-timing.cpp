@@ -181,10 +181,14 @@ std::vector<double> place_syllables(const std::vector<double>& weights, double a
     out.back() = b;
     return out;
   }
-  // candidates: every hop inside (a, b)
+  // candidates: every hop inside (a, b), or every stride-th when the table would pass kMaxCells (a line
+  // of thousands of syllables: plain lyrics without line breaks)
+  constexpr double kMaxCells = 4e6;
+  const double hops_inside = (b - a) / kHopSeconds;
+  const auto stride = static_cast<std::size_t>(std::max(1.0, std::ceil(double(N + 1) * hops_inside / kMaxCells)));
   std::vector<double> cand{a};
   std::vector<double> cs{0.0};
-  for (auto h = static_cast<std::size_t>(std::ceil(a / kHopSeconds)); double(h) * kHopSeconds < b; ++h) {
+  for (auto h = static_cast<std::size_t>(std::ceil(a / kHopSeconds)); double(h) * kHopSeconds < b; h += stride) {
     const double t = double(h) * kHopSeconds;
     if (t <= a + 1e-9) continue;
     cand.push_back(t);
