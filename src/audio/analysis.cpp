@@ -57,19 +57,18 @@ std::vector<AnalyzedLine> lines_from_timed(const TimedLyrics& lyrics, const std:
 // words the G2P cannot read.
 void time_lyric_phonemes(Analysis& a, const std::string& language) {
   std::vector<LyricLine> texted;
+  std::vector<int> index;  // of each texted line among the analysis' lines
   std::string all_text;
-  for (const auto& l : a.lines) {
+  for (std::size_t i = 0; i < a.lines.size(); ++i) {
+    const AnalyzedLine& l = a.lines[i];
     if (l.text.empty()) continue;
     texted.push_back({l.start, l.end, l.text, l.words});
+    index.push_back(static_cast<int>(i));
     all_text += l.text + "\n";
   }
   if (texted.empty()) return;
   a.language = !language.empty() ? language : std::string(language_code(detect_language(all_text)));
   PhonemeTrack track = time_phonemes(texted, a.language, a.hops);
-  // line indices of the texted lines back to the analysis' lines
-  std::vector<int> index;
-  for (std::size_t i = 0; i < a.lines.size(); ++i)
-    if (!a.lines[i].text.empty()) index.push_back(static_cast<int>(i));
   for (auto& p : track.phones) p.line = index[static_cast<std::size_t>(p.line)];
   a.phonemes = std::move(track.phones);
   a.unknown_words = std::move(track.unknown_words);

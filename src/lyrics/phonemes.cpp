@@ -4,10 +4,10 @@
 
 #include <array>
 #include <cstdlib>
-#include <cstring>
 #include <mutex>
 
 #include "think2sing/core/error.h"
+#include "think2sing/io/text-file.h"
 
 namespace t2s {
 namespace {
@@ -28,18 +28,15 @@ void ensure_espeak() {
     throw InternalError("espeak-ng could not be initialised: is espeak-ng-data installed (scripts/setup.sh)?");
 }
 
-// Decodes one UTF-8 code point at s[i], advancing i; U+FFFD on a bad byte.
-char32_t next_code_point(std::string_view s, std::size_t& i) {
-  const auto b = static_cast<unsigned char>(s[i]);
-  int len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
-  if (len == 0 || i + static_cast<std::size_t>(len) > s.size()) {
-    ++i;
-    return 0xFFFD;
-  }
-  char32_t c = len == 1 ? b : len == 2 ? (b & 0x1F) : len == 3 ? (b & 0x0F) : (b & 0x07);
-  for (int k = 1; k < len; ++k) c = (c << 6) | (static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]) & 0x3F);
-  i += static_cast<std::size_t>(len);
-  return c;
+// Sets espeak-ng's voice unless it is the one set last (a voice change reads its dictionary again).
+// Caller holds the lock.
+bool set_voice(const std::string& voice) {
+  static std::string current;
+  if (voice == current) return true;
+  current.clear();  // after a failure espeak-ng's voice is not known here
+  if (espeak_SetVoiceByName(voice.c_str()) != EE_OK) return false;
+  current = voice;
+  return true;
 }
 
 constexpr std::size_t kMaxPhonesPerCharacter = 6;
@@ -99,10 +96,8 @@ constexpr std::array<BaseLetter, 4> kGlides = {{{U'j', Viseme::kIH, Kind::kConso
                                                 {U'ɥ', Viseme::kOU, Kind::kConsonant}}};
 
 BaseLetter classify(std::string_view ipa) {
-  std::size_t i = 0;
   char32_t first = 0, second = 0;
-  while (i < ipa.size()) {
-    const char32_t c = next_code_point(ipa, i);
+  for (const char32_t c : decode_utf8(ipa)) {
     if (is_stress_mark(c)) continue;
     if (!first) first = c;
     else {
@@ -129,18 +124,11 @@ bool is_edge_punctuation(char32_t c) {
 }
 
 std::string strip_punctuation(std::string_view w) {
-  std::vector<std::pair<std::size_t, std::size_t>> spans;  // [begin, end) bytes of each code point
-  std::vector<char32_t> cps;
-  for (std::size_t i = 0; i < w.size();) {
-    const std::size_t b = i;
-    cps.push_back(next_code_point(w, i));
-    spans.emplace_back(b, i);
-  }
+  const std::u32string cps = decode_utf8(w);
   std::size_t lo = 0, hi = cps.size();
   while (lo < hi && is_edge_punctuation(cps[lo])) ++lo;
   while (hi > lo && is_edge_punctuation(cps[hi - 1])) --hi;
-  if (lo >= hi) return {};
-  return std::string(w.substr(spans[lo].first, spans[hi - 1].second - spans[lo].first));
+  return encode_utf8(std::u32string_view(cps).substr(lo, hi - lo));
 }
 
 // espeak-ng's IPA for one word, phones separated by '_' and clauses by ' '; switches of language
@@ -165,13 +153,11 @@ WordPhones phones_of(const std::string& word, const std::string& ipa) {
     if (token.front() == '(') {
       w.known = false;  // espeak-ng switched language for this word: it cannot read it here
     } else {
+      std::u32string kept;  // the phone without stress marks and espeak-ng's '-' and ':'
+      for (const char32_t c : decode_utf8(token))
+        if (!is_stress_mark(c) && c != U'-' && c != U':') kept.push_back(c);
       Phone ph;
-      for (std::size_t i = 0; i < token.size();) {
-        const std::size_t b = i;
-        const char32_t c = next_code_point(token, i);
-        if (is_stress_mark(c)) ph.stressed = true;
-        else if (c != U'-' && c != U':') ph.ipa.append(token, b, i - b);
-      }
+      ph.ipa = encode_utf8(kept);
       const BaseLetter l = classify(ph.ipa);
       if (!ph.ipa.empty() && l.kind != Kind::kNone) {
         ph.viseme = l.viseme;
@@ -188,12 +174,7 @@ WordPhones phones_of(const std::string& word, const std::string& ipa) {
   flush();
   // A script the voice lacks is spelled out letter by letter ("letter two d three zero ..."): far more
   // phones than characters is not a reading of the word.
-  std::size_t characters = 0;
-  for (std::size_t i = 0; i < word.size();) {
-    next_code_point(word, i);
-    ++characters;
-  }
-  if (w.phones.size() > kMaxPhonesPerCharacter * characters) w.known = false;
+  if (w.phones.size() > kMaxPhonesPerCharacter * decode_utf8(word).size()) w.known = false;
   if (!w.known || w.phones.empty()) {
     w.known = false;
     w.phones.clear();
@@ -209,18 +190,13 @@ std::string_view viseme_name(Viseme v) {
   return kNames[static_cast<std::size_t>(v)];
 }
 
-bool is_vowel(Viseme v) {
-  return v == Viseme::kAA || v == Viseme::kE || v == Viseme::kIH || v == Viseme::kOH || v == Viseme::kOU;
-}
-
 std::string espeak_voice_for(std::string_view language) {
   if (language == "en" || language.empty() || language == "und") return "en-us";
   if (language == "tl" || language == "fil" || language == "ms") return "id";
   std::lock_guard<std::mutex> lock(espeak_mutex());
   ensure_espeak();
   const std::string code(language);
-  if (espeak_SetVoiceByName(code.c_str()) == EE_OK) return code;
-  return "en-us";
+  return set_voice(code) ? code : "en-us";
 }
 
 Viseme viseme_of_ipa(std::string_view ipa) { return classify(ipa).viseme; }
@@ -245,7 +221,7 @@ std::vector<WordPhones> phonemize_line(std::string_view text, std::string_view l
   std::vector<WordPhones> out;
   std::lock_guard<std::mutex> lock(espeak_mutex());
   ensure_espeak();
-  if (espeak_SetVoiceByName(voice.c_str()) != EE_OK)
+  if (!set_voice(voice))
     throw InternalError("espeak-ng has no voice '" + voice + "': is espeak-ng-data installed?");
   for (const auto& raw : words) {
     const std::string w = strip_punctuation(raw);

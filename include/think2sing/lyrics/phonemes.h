@@ -24,14 +24,11 @@ inline constexpr int kNumVisemes = 15;
 
 // "sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "ih", "oh", "ou".
 std::string_view viseme_name(Viseme viseme);
-// Vowel visemes (aa, E, ih, oh, ou): the nucleus of a sung syllable.
-bool is_vowel(Viseme viseme);
 
 struct Phone {
   std::string ipa;  // one phone without stress marks, e.g. "ɑː", "tʃ", "oʊ"
   Viseme viseme = Viseme::kSil;
-  bool vowel = false;
-  bool stressed = false;
+  bool vowel = false;  // the nucleus of a sung syllable (the glides j, w are not)
 };
 
 struct WordPhones {
