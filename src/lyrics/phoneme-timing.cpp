@@ -269,6 +269,15 @@ void emit_syllable(const Syllable& syl, double s, double e, bool centred, int li
   }
 }
 
+// Syllables sung over [a, b]: placed on its notes, then each one's phones emitted.
+void sing_syllables(const std::vector<Syllable>& syl, double a, double b, const std::vector<double>& strength, int line,
+                    const PhonemeTimingConfig& c, std::vector<TimedPhone>& out) {
+  std::vector<double> weights;
+  for (const auto& s : syl) weights.push_back(s.weight(c));
+  const std::vector<double> bounds = place_syllables(weights, a, b, strength, c);
+  for (std::size_t k = 0; k < syl.size(); ++k) emit_syllable(syl[k], bounds[k], bounds[k + 1], k > 0, line, c, out);
+}
+
 }  // namespace
 
 PhonemeTrack time_phonemes(const std::vector<LyricLine>& lines, std::string_view language,
@@ -294,11 +303,7 @@ PhonemeTrack time_phonemes(const std::vector<LyricLine>& lines, std::string_view
                     : wi + 1 < words.size() ? line.words[wi + 1].start : line.end;
         if (we <= ws) continue;
         we = std::max(ws + 0.05, voiced_part(ws, we, hops).second);
-        const std::vector<Syllable> syl = syllabify(words[wi], static_cast<int>(wi), mora_timed);
-        std::vector<double> weights;
-        for (const auto& s : syl) weights.push_back(s.weight(config));
-        const std::vector<double> b = place_syllables(weights, ws, we, strength, config);
-        for (std::size_t k = 0; k < syl.size(); ++k) emit_syllable(syl[k], b[k], b[k + 1], k > 0, L, config, track.phones);
+        sing_syllables(syllabify(words[wi], static_cast<int>(wi), mora_timed), ws, we, strength, L, config, track.phones);
       }
       continue;
     }
@@ -309,10 +314,7 @@ PhonemeTrack time_phonemes(const std::vector<LyricLine>& lines, std::string_view
     }
     if (syl.empty()) continue;
     const auto [a, b] = voiced_part(line.start, line.end, hops);
-    std::vector<double> weights;
-    for (const auto& s : syl) weights.push_back(s.weight(config));
-    const std::vector<double> bounds = place_syllables(weights, a, b, strength, config);
-    for (std::size_t k = 0; k < syl.size(); ++k) emit_syllable(syl[k], bounds[k], bounds[k + 1], k > 0, L, config, track.phones);
+    sing_syllables(syl, a, b, strength, L, config, track.phones);
   }
   std::stable_sort(track.phones.begin(), track.phones.end(), [](const TimedPhone& x, const TimedPhone& y) { return x.start < y.start; });
   return track;
