@@ -5,17 +5,17 @@
 #
 #   scripts/make-model.sh BINARY [WORK_DIR]      (the Makefile's `make model`)
 #
-# Override the size with SONGS=…, STEPS=…, BASELINE_STEPS=…, BATCH=…, LR_SCHEDULE=constant|cosine, LIP_WEIGHT=… (docs/MODEL.md records what was shipped); BASELINES="regression
+# Override the size with SONGS=…, STEPS=…, BASELINE_STEPS=… (default: STEPS), BATCH=…, LR_SCHEDULE=constant|cosine, LIP_WEIGHT=… (docs/MODEL.md records what was shipped); BASELINES="regression
 # direct-flame lyrics-sub" also trains those variants on the same split (models/think2sing-small-VARIANT.t2s).
 set -euo pipefail
 bin="${1:?usage: make-model.sh BINARY [WORK_DIR]}"
 work="${2:-model-work}"
 songs="${SONGS:-330}"
 steps="${STEPS:-2500}"  # the shipped model (docs/MODEL.md); more steps resume from its checkpoint
-baseline_steps="${BASELINE_STEPS:-2000}"  # the shipped regression and direct-flame (lyrics-sub: 1,000)
+baseline_steps="${BASELINE_STEPS:-$steps}"  # the baselines: the full model's recipe (issue 39: a fair table)
 batch="${BATCH:-32}"
-schedule="${LR_SCHEDULE:-cosine}"  # the shipped model: 4e-4 down to 4e-5 (docs/MODEL.md); the baselines keep the constant rate
-lip_weight="${LIP_WEIGHT:-1}"  # the shipped model's lips through the head model (train --lip-weight; the baselines have none)
+schedule="${LR_SCHEDULE:-cosine}"  # the shipped model and its baselines: 4e-4 down to 4e-5 (docs/MODEL.md)
+lip_weight="${LIP_WEIGHT:-1}"  # the lips through the head model (train --lip-weight; used by the variants that predict intensities)
 root="$(cd "$(dirname "$0")/.." && pwd)"
 models="$root/models"
 mkdir -p "$models"
@@ -46,6 +46,6 @@ for variant in ${BASELINES:-}; do
   [ -f "$work/run-$variant/checkpoint.t2s" ] && resume=(--resume)
   "$bin" --threads 1 train "$work/data" -o "$work/run-$variant" --preset small --variant "$variant" \
     --train-steps "$baseline_steps" --batch-size "$batch" --seed 2026 --checkpoint-every 250 --eval-windows 64 \
-    --release "$models/think2sing-small-$variant.t2s" "${resume[@]}"
+    --lr-schedule "$schedule" --lr-final 0.1 --lip-weight "$lip_weight" --release "$models/think2sing-small-$variant.t2s" "${resume[@]}"
 done
 echo "make-model: done in $(( $(date +%s) - start )) s" >&2

@@ -10,6 +10,7 @@
 #include "think2sing/annotate/vocabulary.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
+#include "think2sing/core/quantile.h"
 #include "think2sing/dataset/dataset-index.h"
 #include "think2sing/io/sqlite-db.h"
 #include "think2sing/io/text-file.h"
@@ -45,7 +46,7 @@ DatasetStats compute_dataset_stats(const std::filesystem::path& data_dir) {
   std::set<std::string> songs, singers;
   double nonvocal = 0.0, segments = 0.0;
   std::map<std::string, std::vector<double>> disp, voice_f0;
-  std::array<std::vector<double>, 3> neck;
+  std::vector<float> neck;  // [frames x 3] over every clip, radians
   for (const auto& r : records) {
     ++s.clips;
     s.hours += r.duration / 3600.0;
@@ -86,20 +87,18 @@ DatasetStats compute_dataset_stats(const std::filesystem::path& data_dir) {
     }
     if (std::filesystem::exists(data_dir / "clips" / r.name / "motion.npz")) {
       const MotionSequence m = read_motion(data_dir / "clips" / r.name / "motion.npz");
-      for (std::size_t t = 0; t < m.frames(); ++t)
-        for (std::size_t a = 0; a < 3; ++a) neck[a].push_back(std::abs(m.neck_pose[3 * t + a]) * 180.0 / M_PI);
+      neck.insert(neck.end(), m.neck_pose.begin(), m.neck_pose.begin() + static_cast<std::ptrdiff_t>(3 * m.frames()));
     }
   }
   for (auto& [voice, f0] : voice_f0) {
     std::sort(f0.begin(), f0.end());
     s.voices[voice].median_f0_hz = f0.empty() ? 0.0 : f0[f0.size() / 2];
   }
+  // the model's rule for its neck knee (core/quantile.h), in degrees
+  const std::vector<float> p99 = column_abs_quantile(neck, 3, 0.99), max = column_abs_quantile(neck, 3, 1.0);
   for (std::size_t a = 0; a < 3; ++a) {
-    auto& v = neck[a];
-    if (v.empty()) continue;
-    std::sort(v.begin(), v.end());
-    s.neck_p99_degrees[a] = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-    s.neck_max_degrees[a] = v.back();
+    s.neck_p99_degrees[a] = p99[a] * 180.0 / M_PI;
+    s.neck_max_degrees[a] = max[a] * 180.0 / M_PI;
   }
   for (Region r : kAllRegions) s.subtitles_per_region.emplace(std::string(region_name(r)), 0);
   s.songs = static_cast<int>(songs.size());

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "think2sing/core/error.h"
+#include "think2sing/core/quantile.h"
 
 namespace t2s {
 
@@ -105,16 +106,8 @@ std::vector<float> compute_signed_displacement(const HeadModel& head, const Moti
 
 std::vector<float> signed_intensity_scale(const std::vector<float>& d, double quantile, float floor_m) {
   if (d.size() % kNumSignedIntensities) throw InternalError("signed_intensity_scale: displacements are not [T, 84]");
-  const std::size_t frames = d.size() / kNumSignedIntensities;
-  std::vector<float> scale(kNumSignedIntensities, floor_m);
-  if (frames == 0) return scale;
-  std::vector<float> col(frames);
-  const std::size_t k = std::min(frames - 1, static_cast<std::size_t>(std::floor(std::clamp(quantile, 0.0, 1.0) * (frames - 1))));
-  for (std::size_t c = 0; c < kNumSignedIntensities; ++c) {
-    for (std::size_t t = 0; t < frames; ++t) col[t] = std::abs(d[t * kNumSignedIntensities + c]);
-    std::nth_element(col.begin(), col.begin() + static_cast<std::ptrdiff_t>(k), col.end());
-    scale[c] = std::max(floor_m, col[k]);
-  }
+  std::vector<float> scale = column_abs_quantile(d, kNumSignedIntensities, quantile, floor_m);
+  for (float& s : scale) s = std::max(floor_m, s);
   return scale;
 }
 

@@ -280,6 +280,35 @@ void sing_syllables(const std::vector<Syllable>& syl, double a, double b, const 
 
 }  // namespace
 
+std::vector<TimedPhone> time_sung_notes(const std::vector<SungNote>& notes, const PhonemeTimingConfig& config) {
+  std::vector<TimedPhone> out;
+  for (const SungNote& n : notes) {
+    if (n.end <= n.start) continue;
+    Syllable syl;
+    syl.word = n.word;
+    for (const Phone& p : n.phones) {
+      if (p.ipa.empty()) continue;
+      if (!syl.has_nucleus && p.vowel) {
+        syl.nucleus = p;
+        syl.has_nucleus = true;
+      } else {
+        (syl.has_nucleus ? syl.coda : syl.onset).push_back(p);
+      }
+    }
+    if (!syl.has_nucleus && !syl.onset.empty()) {  // no vowel: its last consonant is held
+      syl.nucleus = syl.onset.back();
+      syl.onset.pop_back();
+      syl.has_nucleus = true;
+    }
+    if (!syl.has_nucleus) continue;
+    // a note right after another (legato) takes its onset consonants from the vowel before
+    const bool centred = !out.empty() && n.start - out.back().end < 0.02;
+    emit_syllable(syl, n.start, n.end, centred, n.line, config, out);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const TimedPhone& x, const TimedPhone& y) { return x.start < y.start; });
+  return out;
+}
+
 PhonemeTrack time_phonemes(const std::vector<LyricLine>& lines, std::string_view language,
                            const std::vector<HopFeature>& hops, const PhonemeTimingConfig& config) {
   PhonemeTrack track;

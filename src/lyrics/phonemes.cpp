@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 
 #include "think2sing/core/error.h"
@@ -188,6 +189,29 @@ std::string_view viseme_name(Viseme v) {
   static constexpr std::array<std::string_view, kNumVisemes> kNames = {"sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS",
                                                                        "nn",  "RR", "aa", "E",  "ih", "oh", "ou"};
   return kNames[static_cast<std::size_t>(v)];
+}
+
+Phone phone_of_arpabet(std::string_view arpabet) {
+  // Festival's US English phone set (radio), lowercase, stress digits ignored
+  static const std::map<std::string, std::string, std::less<>> kIpa = {
+      {"aa", "ɑ"},  {"ae", "æ"}, {"ah", "ʌ"}, {"ao", "ɔ"}, {"aw", "aʊ"}, {"ax", "ə"}, {"axr", "ɚ"}, {"ay", "aɪ"},
+      {"eh", "ɛ"},  {"er", "ɝ"}, {"ey", "eɪ"}, {"ih", "ɪ"}, {"ix", "ɨ"}, {"iy", "i"}, {"ow", "oʊ"}, {"oy", "ɔɪ"},
+      {"uh", "ʊ"},  {"uw", "u"}, {"b", "b"},  {"ch", "tʃ"}, {"d", "d"},  {"dh", "ð"}, {"dx", "ɾ"},  {"el", "l"},
+      {"em", "m"},  {"en", "n"}, {"f", "f"},  {"g", "ɡ"},  {"hh", "h"}, {"jh", "dʒ"}, {"k", "k"},  {"l", "l"},
+      {"m", "m"},   {"n", "n"},  {"ng", "ŋ"}, {"nx", "ŋ"}, {"p", "p"},  {"r", "ɹ"},  {"s", "s"},  {"sh", "ʃ"},
+      {"t", "t"},   {"th", "θ"}, {"v", "v"},  {"w", "w"},  {"y", "j"},  {"z", "z"},  {"zh", "ʒ"},
+  };
+  std::string key;
+  for (char c : arpabet)
+    if (!(c >= '0' && c <= '9')) key += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  Phone ph;
+  const auto it = kIpa.find(key);
+  if (it == kIpa.end()) return ph;  // "pau", "h#" and anything else: silence
+  ph.ipa = it->second;
+  const BaseLetter l = classify(ph.ipa);
+  ph.viseme = l.viseme;
+  ph.vowel = l.kind == Kind::kVowel;
+  return ph;
 }
 
 std::string espeak_voice_for(std::string_view language) {

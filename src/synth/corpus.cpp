@@ -186,6 +186,12 @@ void write_clip(const CorpusOptions& o, int index, const std::map<std::string, P
   const int shift = static_cast<int>(std::lround(singer.pitch_shift));
   for (const auto& n : timing.notes) jn.push_back({n.start, n.end, n.midi + shift, n.line});
   meta["notes"] = jn;  // [start s, end s, MIDI, line]
+  // The phones Festival sings, as the performer's mouth articulates them (score_phones).
+  nlohmann::ordered_json jp = nlohmann::ordered_json::array();
+  for (const auto& p : score_phones(score, timing))
+    jp.push_back({std::round(p.start * 1000.0) / 1000.0, std::round(p.end * 1000.0) / 1000.0, p.phone,
+                  std::string(viseme_name(p.viseme)), p.line, p.word});
+  meta["phones"] = jp;  // [start s, end s, IPA, viseme, line, word]
   write_file_atomic(tmp_dir / "meta.json", meta.dump(1) + "\n");
   fs::remove_all(final_dir);
   fs::rename(tmp_dir, final_dir);

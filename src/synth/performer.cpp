@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "think2sing/annotate/face-signals.h"
+#include "think2sing/motion/articulation.h"
 
 namespace t2s {
 namespace {
@@ -28,22 +29,6 @@ constexpr HeightRange kSlightExpression{0.28, 0.38};  // smiles
 constexpr HeightRange kSlightFrown{0.24, 0.32};
 constexpr HeightRange kSlightBrow{0.31, 0.41};
 constexpr HeightRange kStrongExpression{0.72, 0.95};
-
-// Vowel openness (0..1), rounding and spreading of ARPAbet vowels.
-struct Vowel {
-  double open;
-  bool rounded;
-  bool spread;
-};
-const std::map<std::string, Vowel>& vowels() {
-  static const std::map<std::string, Vowel> v = {
-      {"aa", {1.0, false, false}}, {"ae", {0.85, false, true}}, {"ah", {0.75, false, false}}, {"ao", {0.85, true, false}},
-      {"aw", {0.9, true, false}},  {"ay", {0.9, false, false}}, {"eh", {0.6, false, true}},  {"er", {0.45, true, false}},
-      {"ey", {0.55, false, true}}, {"ih", {0.4, false, true}},  {"iy", {0.3, false, true}},  {"ow", {0.7, true, false}},
-      {"oy", {0.75, true, false}}, {"uh", {0.45, true, false}}, {"uw", {0.35, true, false}}, {"ax", {0.5, false, false}},
-  };
-  return v;
-}
 
 // A second-order critically damped follower of a target curve (natural frequency `hz`).
 std::vector<float> follow(const std::vector<float>& target, double hz, double fps) {
@@ -140,10 +125,10 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
 
   // Loudness per frame from the vocal: RMS dB, normalised to the top 30 dB of the song.
   std::vector<float> loud(n, 0.0f);
+  std::vector<double> db(n, -200.0);
   {
     const std::size_t hop = static_cast<std::size_t>(sr / fps);
     double max_db = -200.0;
-    std::vector<double> db(n, -200.0);
     for (std::size_t t = 0; t < n; ++t) {
       double s = 0.0;
       std::size_t c = 0;
@@ -182,49 +167,43 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     hold(stem + "Left", a, b, value, ramp);
     hold(stem + "Right", a, b, value, ramp);
   };
-  std::vector<float> jaw(n, 0.0f);
   std::vector<float> pitch(n, 0.0f), yaw(n, 0.0f), roll(n, 0.0f);  // held head targets, degrees
   auto hold_head = [&](std::vector<float>& axis, double a, double b, double degrees, double ramp) {
     auto [fa, fb] = frames_of(a - ramp, b + ramp);
     for (std::size_t t = fa; t < fb; ++t) axis[t] += static_cast<float>(degrees * window(frame_time(t), a, b, ramp));
   };
 
-  // --- Mouth: vowels, consonants, loudness, with anticipation.
+  // --- Mouth: the articulation layer (motion/articulation.h) on the phones Festival sings, at the
+  // score's notes: a singer's jaw (open vowels on loud or high notes near JawOpen 0.5-0.8, closures
+  // between syllables, bilabials sealed), wider for an expressive singer. The same layer shapes the
+  // mouth at inference from the lyrics, so the corpus teaches the generator's audio-only mouth what
+  // the words ask. Its voice: the vocal's loudness and the score's pitch.
   const auto& notes = timing.notes;
-  for (std::size_t k = 0; k < notes.size(); ++k) {
-    const auto& note = notes[k];
-    const auto& syl = score.lines[note.line].words[note.word].syllables[note.syllable];
-    Vowel v{0.5, false, false};
-    for (const auto& p : syl.phones) {
-      auto it = vowels().find(p);
-      if (it != vowels().end()) {
-        v = it->second;
-        break;
-      }
+  ArticulationTrack mouth;
+  {
+    FrameFeatures voice;
+    voice.fps = fps;
+    voice.f0_hz.assign(n, 0.0f);
+    voice.loudness_dbfs.assign(db.begin(), db.end());
+    for (const auto& note : notes) {
+      auto [fa, fb] = frames_of(note.start, note.end);
+      for (std::size_t t = fa; t < fb; ++t) voice.f0_hz[t] = static_cast<float>(440.0 * std::pow(2.0, (note.midi - 69) / 12.0));
     }
-    const double a = note.start - 0.06, b = note.end - 0.05;
-    const double l = mean_loud(note.start, note.end);
-    const double open = v.open * (0.05 + 0.17 * l) * (0.8 + 0.3 * ex);
-    auto [fa, fb] = frames_of(a, b);
-    for (std::size_t t = fa; t < fb; ++t) jaw[t] = std::max(jaw[t], static_cast<float>(open));
-    if (v.rounded) {
-      hold("mouthFunnel", a, b, 0.45 * v.open * ex, 0.06);
-      hold("mouthPucker", a, b, 0.3 * ex, 0.06);
+    ArticulationInput in;
+    in.phones = score_phones(score, timing);
+    std::vector<std::pair<double, double>> line_spans(score.lines.size(), {1e9, 0.0});
+    for (const auto& note : notes) {
+      auto& span = line_spans[static_cast<std::size_t>(note.line)];
+      span = {std::min(span.first, note.start), std::max(span.second, note.end)};
     }
-    if (v.spread) hold_pair("mouthStretch", a, b, 0.3 * ex, 0.06);
-    hold_pair("mouthLowerDown", a, b, 0.35 * l * v.open, 0.06);
-    if (!syl.phones.empty()) {
-      const std::string& first = syl.phones.front();
-      if (first == "m" || first == "b" || first == "p") {
-        // Lips meet just before the note: close and press, jaw nearly shut.
-        auto [ca, cb] = frames_of(note.start - 0.09, note.start + 0.01);
-        for (std::size_t t = ca; t < cb; ++t) jaw[t] = std::min(jaw[t], 0.01f);
-        hold("mouthClose", note.start - 0.08, note.start, 0.5, 0.03);
-        hold_pair("mouthPress", note.start - 0.08, note.start, 0.4, 0.03);
-      } else if (first == "f" || first == "v") {
-        hold("mouthRollLower", note.start - 0.08, note.start + 0.02, 0.4, 0.03);
-      }
-    }
+    for (const auto& span : line_spans)
+      if (span.second > span.first) in.lines.push_back(span);
+    mouth = articulation_track(in, voice, n, fps);
+    for (auto& j : mouth.jaw_open) j *= static_cast<float>(0.8 + 0.3 * ex);
+    // the lower lip follows the jaw down
+    for (const char* side : {"mouthLowerDownLeft", "mouthLowerDownRight"})
+      if (auto* c = ch(side))
+        for (std::size_t t = 0; t < n; ++t) (*c)[t] = 0.35f * mouth.jaw_open[t];
   }
 
   // --- Lines: emotion-driven smiles, frowns and brows; pitch leaps and climaxes; eyes; head.
@@ -374,8 +353,7 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     std::size_t col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
     for (std::size_t t = 0; t < n; ++t) m.expression[t * m.num_expressions + col] = std::clamp(smooth[t], 0.0f, 1.0f);
   }
-  auto jaw_s = follow(jaw, 6.0, fps);
-  for (std::size_t t = 0; t < n; ++t) m.jaw_pose[3 * t] = std::max(0.0f, jaw_s[t]);
+  apply_articulation(m, mouth);
 
   // Head: held targets smoothed, plus beat-locked nods/sways (extremes, hence speed minima, on
   // the beats: a*cos(pi*t/beat) has zero velocity at every beat) and slow idle noise.

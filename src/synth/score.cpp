@@ -45,6 +45,16 @@ std::vector<std::string> lyric_words(const std::string& line) {
   return words;
 }
 
+std::vector<TimedPhone> score_phones(const Score& score, const ScoreTiming& timing) {
+  std::vector<SungNote> notes;
+  for (const TimedNote& n : timing.notes) {
+    SungNote sn{n.start, n.end, {}, n.line, n.word};
+    for (const auto& p : score.lines[n.line].words[n.word].syllables[n.syllable].phones) sn.phones.push_back(phone_of_arpabet(p));
+    notes.push_back(std::move(sn));
+  }
+  return time_sung_notes(notes);
+}
+
 ScoreTiming score_timing(const Score& s) {
   ScoreTiming t;
   const double beat = s.beat_seconds();

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "think2sing/core/error.h"
+#include "think2sing/core/quantile.h"
 #include "think2sing/dataset/clip-record.h"
 #include "think2sing/dataset/dataset-index.h"
 #include "think2sing/intensity/motion-intensity.h"
@@ -179,16 +180,11 @@ NormStats compute_norm_stats(const std::vector<TrainingClip>& clips, int window)
 }
 
 std::vector<float> neck_p99(const std::vector<TrainingClip>& clips) {
-  std::vector<float> out(3, 0.0f);
-  for (std::size_t j = 0; j < 3; ++j) {
-    std::vector<float> a;
-    for (const TrainingClip& c : clips)
-      for (std::size_t k = 0; k < c.frames; ++k) a.push_back(std::abs(c.neck[k * 3 + j]));
-    if (a.empty()) return {};
-    const std::size_t at = std::min(a.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(a.size())));
-    std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(at), a.end());
-    out[j] = std::max(a[at], 1e-3f);  // a corpus without neck motion still gets a (tiny) positive knee
-  }
+  std::vector<float> neck;
+  for (const TrainingClip& c : clips) neck.insert(neck.end(), c.neck.begin(), c.neck.begin() + static_cast<std::ptrdiff_t>(3 * c.frames));
+  if (neck.empty()) return {};
+  std::vector<float> out = column_abs_quantile(neck, 3, 0.99);
+  for (float& v : out) v = std::max(v, 1e-3f);  // a corpus without neck motion still gets a (tiny) positive knee
   return out;
 }
 

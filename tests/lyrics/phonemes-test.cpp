@@ -83,6 +83,51 @@ std::vector<HopFeature> three_notes() {
   return hops;
 }
 
+TEST(Phonemes, FestivalsArpabetPhonesMeetTheSameVisemes) {
+  EXPECT_EQ(phone_of_arpabet("m").viseme, Viseme::kPP);
+  EXPECT_EQ(phone_of_arpabet("b").viseme, Viseme::kPP);
+  EXPECT_EQ(phone_of_arpabet("v").viseme, Viseme::kFF);
+  EXPECT_EQ(phone_of_arpabet("ch").viseme, Viseme::kCH);
+  const Phone ay = phone_of_arpabet("AY1");  // case and stress digits ignored
+  EXPECT_EQ(ay.ipa, "aɪ");
+  EXPECT_EQ(ay.viseme, Viseme::kAA);
+  EXPECT_TRUE(ay.vowel);
+  EXPECT_EQ(phone_of_arpabet("uw").viseme, Viseme::kOU);
+  EXPECT_EQ(phone_of_arpabet("iy").viseme, Viseme::kIH);
+  EXPECT_FALSE(phone_of_arpabet("y").vowel);  // a glide
+  // the same viseme as espeak-ng's reading of the same word
+  const auto moon = phonemize_line("moon", "en");
+  ASSERT_EQ(moon.size(), 1u);
+  ASSERT_EQ(moon[0].phones.size(), 3u);
+  EXPECT_EQ(phone_of_arpabet("m").viseme, moon[0].phones[0].viseme);
+  EXPECT_EQ(phone_of_arpabet("uw").viseme, moon[0].phones[1].viseme);
+  EXPECT_EQ(phone_of_arpabet("n").viseme, moon[0].phones[2].viseme);
+  EXPECT_TRUE(phone_of_arpabet("pau").ipa.empty());
+  EXPECT_EQ(phone_of_arpabet("pau").viseme, Viseme::kSil);
+}
+
+TEST(PhonemeTiming, KnownNotesHoldTheirVowelsWithConsonantsAtTheEdges) {
+  // "my" on [1, 2], "moon" right after on [2, 3.5]: legato, so moon's m starts before 2
+  std::vector<SungNote> notes = {{1.0, 2.0, {phone_of_arpabet("m"), phone_of_arpabet("ay")}, 0, 0},
+                                 {2.0, 3.5, {phone_of_arpabet("m"), phone_of_arpabet("uw"), phone_of_arpabet("n")}, 0, 1},
+                                 {4.0, 4.0, {phone_of_arpabet("ah")}, 0, 2}};  // empty note: nothing
+  const std::vector<TimedPhone> p = time_sung_notes(notes);
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_EQ(p[0].viseme, Viseme::kPP);
+  EXPECT_NEAR(p[0].start, 1.0, 1e-9);
+  EXPECT_TRUE(p[1].vowel);
+  EXPECT_NEAR(p[1].start, 1.07, 1e-9);
+  EXPECT_EQ(p[2].viseme, Viseme::kPP);
+  EXPECT_NEAR(p[2].start, 2.0 - 0.035, 1e-9);  // half its block before the note, taken from "ay"
+  EXPECT_NEAR(p[1].end, p[2].start, 1e-9);
+  EXPECT_TRUE(p[3].vowel);
+  EXPECT_EQ(p[3].viseme, Viseme::kOU);
+  EXPECT_NEAR(p[4].end, 3.5, 1e-9);  // the coda n closes the note
+  EXPECT_NEAR(p[4].start, 3.43, 1e-9);
+  EXPECT_EQ(p[4].word, 1);
+  for (std::size_t i = 1; i < p.size(); ++i) EXPECT_LE(p[i - 1].end, p[i].start + 1e-9);
+}
+
 TEST(PhonemeTiming, SyllablesFollowTheNotesAndVowelsHoldThem) {
   LyricLine line;
   line.start = 0.0;

@@ -52,4 +52,17 @@ struct PhonemeTimingConfig {
 PhonemeTrack time_phonemes(const std::vector<LyricLine>& lines, std::string_view language,
                            const std::vector<HopFeature>& hops, const PhonemeTimingConfig& config = {});
 
+// One sung note with its syllable's phones (the synthetic corpus: Festival's phones on the score's
+// exact notes).
+struct SungNote {
+  double start = 0.0, end = 0.0;  // seconds
+  std::vector<Phone> phones;      // the syllable's, in order (the first vowel is its nucleus)
+  int line = 0, word = 0;
+};
+
+// The phones of notes whose times are known, laid out as time_phonemes lays out each syllable once
+// placed: onset consonants at the note's start (around it when the note follows another without a
+// gap), the vowel holding the note, coda consonants before its end.
+std::vector<TimedPhone> time_sung_notes(const std::vector<SungNote>& notes, const PhonemeTimingConfig& config = {});
+
 }  // namespace t2s

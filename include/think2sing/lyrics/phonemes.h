@@ -43,6 +43,11 @@ std::string espeak_voice_for(std::string_view language);
 // The viseme of one IPA phone (stress marks and length ignored); kSil for none it knows.
 Viseme viseme_of_ipa(std::string_view ipa);
 
+// One phone of Festival's US English set (ARPAbet, lowercase, e.g. "ay", "m"; stress digits
+// ignored) as IPA with its viseme: how the synthetic corpus' exact phones meet the same visemes.
+// "pau" and names it does not know: an empty Phone (kSil, not a vowel).
+Phone phone_of_arpabet(std::string_view arpabet);
+
 // The words of one lyric line (split at whitespace; punctuation dropped, bracketed parts such as
 // "[chorus]" skipped) with their phones. Throws InternalError when espeak-ng's data is missing.
 std::vector<WordPhones> phonemize_line(std::string_view text, std::string_view language);

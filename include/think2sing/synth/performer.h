@@ -3,8 +3,9 @@
 // the ground-truth motion (t2s-head-v1 parameters at 30 fps) from the score, the rendered vocal
 // and each line's emotion.
 //
-//   jaw and lips   follow the sung vowels (openness, rounding, spreading) and consonants (lip
-//                  closures for m/b/p, lip roll for f/v) scaled by loudness, opening ~60 ms early
+//   jaw and lips   the articulation layer (motion/articulation.h) on Festival's phones at the
+//                  score's notes (synth/score.h's score_phones): vowels open with loudness and
+//                  pitch, m/b/p seal, f/v roll the lower lip, rounded vowels funnel and pucker
 //   eyebrows       raise on upward pitch leaps and loud climaxes, furrow on sad/angry lines
 //   smile / frown  follow the line's emotion with onset/offset ramps
 //   eyes           widen on loud high climaxes, squint or close on soft sustained notes, blink

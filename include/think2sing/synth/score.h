@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "think2sing/lyrics/emotion.h"
+#include "think2sing/lyrics/phoneme-timing.h"
 #include "think2sing/lyrics/timed-lyrics.h"
 #include "think2sing/synth/festival.h"
 
@@ -60,6 +61,10 @@ ScoreTiming score_timing(const Score& score);
 
 // The score's lyrics with exact line and word times (LRC, enhanced word tags).
 TimedLyrics score_lyrics(const Score& score);
+
+// The phones Festival sings, on the score's exact notes (lyrics/phoneme-timing.h's layout of a
+// syllable on its note; ARPAbet phones as IPA with their visemes): the corpus' phone ground truth.
+std::vector<TimedPhone> score_phones(const Score& score, const ScoreTiming& timing);
 
 // Festival singing-mode XML that sings exactly `score_timing(score)`.
 std::string festival_score_xml(const Score& score);
