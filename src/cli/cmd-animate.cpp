@@ -74,8 +74,7 @@ void add_animate_command(CLI::App& root, CommandRegistry& registry) {
   add_audio_input(cmd, &o->audio);
   add_lyrics_option(cmd, &o->lyrics);
   add_language_option(cmd, &o->language);
-  cmd->add_flag("--audio-mouth", o->audio_mouth,
-                "The mouth from the audio only: ignore the lyrics' phonemes (the articulation layer is off)");
+  add_audio_mouth_option(cmd, &o->audio_mouth);
   add_vocals_options(cmd, &o->vocals, &o->separate_vocals);
   add_subtitles_option(cmd, &o->subtitles);
   add_model_option(cmd, &o->model);

@@ -23,6 +23,7 @@ struct EvalOptions {
   bool guidance_given = false;  // --guidance: every region
   std::string region_guidance;
   bool free_jaw = false;
+  bool audio_mouth = false;
   std::string rows = "all";
   int max_clips = 0;
   bool write_motion = false;
@@ -43,6 +44,7 @@ void run_eval(const EvalOptions& o) {
   if (o.guidance_given) r.region_guidance = {-1.0, -1.0, -1.0, -1.0};
   parse_region_guidance(o.region_guidance, &r.region_guidance);
   r.jaw_follows_voice = !o.free_jaw;
+  r.articulate = !o.audio_mouth;
   r.gt_rows_only = o.rows == "gt";
   r.max_clips = o.max_clips;
   r.write_motion = o.write_motion;
@@ -91,6 +93,7 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry) {
   add_guidance_option(cmd, &o->guidance)->each([o](const std::string&) { o->guidance_given = true; });
   add_region_guidance_option(cmd, &o->region_guidance);
   add_free_jaw_option(cmd, &o->free_jaw);
+  add_audio_mouth_option(cmd, &o->audio_mouth);
   cmd->add_option("--rows", o->rows,
                   "Rows: all, or gt = only mean GT and the model with GT subtitles (plus --baselines/--oracle), e.g. for "
                   "guidance sweeps")

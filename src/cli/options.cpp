@@ -109,6 +109,11 @@ CLI::Option* add_free_jaw_option(CLI::App* app, bool* value) {
       ->envname("THINK2SING_FREE_JAW");
 }
 
+CLI::Option* add_audio_mouth_option(CLI::App* app, bool* value) {
+  return app->add_flag("--audio-mouth", *value,
+                       "The mouth from the audio only: ignore the lyrics' phonemes (the articulation layer is off)");
+}
+
 void parse_region_guidance(const std::string& text, std::array<double, 4>* weights) {
   std::size_t pos = 0;
   while (pos <= text.size() && !text.empty()) {

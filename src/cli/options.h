@@ -42,6 +42,8 @@ CLI::Option* add_guidance_option(CLI::App* app, double* value);
 CLI::Option* add_region_guidance_option(CLI::App* app, std::string* value);
 // --free-jaw: the jaw as Intensity2Motion made it, not gated by the voice (GenerateOptions::jaw_follows_voice).
 CLI::Option* add_free_jaw_option(CLI::App* app, bool* value);
+// --audio-mouth (animate, eval): no articulation layer.
+CLI::Option* add_audio_mouth_option(CLI::App* app, bool* value);
 // Parses that option's text into `weights` (Region order; entries not named are left as they are).
 void parse_region_guidance(const std::string& text, std::array<double, 4>* weights);
 CLI::Option* add_steps_option(CLI::App* app, int* value);

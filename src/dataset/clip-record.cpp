@@ -33,6 +33,7 @@ nlohmann::json clip_record_json(const ClipRecord& r) {
   j["singer_id"] = r.singer_id;
   if (!r.split.empty()) j["split"] = r.split;
   j["source_dir"] = r.source_dir;
+  if (!r.features_from.empty()) j["features_from"] = r.features_from;
   j["head_model"] = r.head_model;
   j["duration"] = r.duration;
   j["fps"] = r.fps;
@@ -74,6 +75,9 @@ ClipRecord clip_record_from_json(const nlohmann::json& j, const std::string& sou
     if (!r.split.empty() && r.split != "train" && r.split != "test")
       throw InputError(source, "split must be \"train\" or \"test\", not \"" + r.split + "\"");
     r.source_dir = j.at("source_dir").get<std::string>();
+    r.features_from = j.value("features_from", std::string());
+    if (!r.features_from.empty() && r.features_from != "vocal" && r.features_from != "mix" && r.features_from != "separated")
+      throw InputError(source, "features_from must be \"vocal\", \"mix\" or \"separated\", not \"" + r.features_from + "\"");
     r.head_model = j.at("head_model").get<std::string>();
     r.duration = j.at("duration").get<double>();
     r.fps = j.at("fps").get<double>();

@@ -115,15 +115,17 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
     throw InputError((clip / "meta.json").string(), "split must be \"train\" or \"test\", not \"" + r.split + "\"");
 
   // Analysis: descriptors on the vocal stem, beats on the mix.
-  const fs::path audio = first_existing(clip, {"vocal.wav", "vocal.flac", "mix.wav", "audio.wav", "audio.flac", "audio.mp3", "audio.ogg"});
+  const fs::path audio = clip_audio_file(clip);
   if (audio.empty()) throw InputError(clip.string(), "no audio file (vocal.wav, mix.wav or audio.*)");
   AnalysisOptions ao;
-  ao.lyrics = first_existing(clip, {"lyrics.lrc", "lyrics.srt", "lyrics.txt"});
+  ao.lyrics = clip_lyrics_file(clip);
   const fs::path mix = clip / "mix.wav";
   if (fs::exists(mix) && audio != mix) ao.accompaniment = mix;
   Analysis analysis = analyze_audio(audio, ao);
   write_analysis(analysis, out);
+  r.features_from = "vocal";
   if (features_from == "mix" && fs::exists(mix) && audio != mix) {
+    r.features_from = "mix";
     // The model hears the mix; the lines, descriptors and subtitles stay the vocal's.
     AnalysisOptions mo;
     mo.fps = ao.fps;
@@ -134,6 +136,7 @@ ClipRecord process_clip(const fs::path& clip, const fs::path& out, const std::st
     AnalysisOptions so;
     so.fps = ao.fps;
     so.separate_vocals = true;
+    r.features_from = "separated";
     write_frame_features(out / "features.t2sf", analyze_audio(fs::exists(mix) ? mix : audio, so).frames);
   }
   r.duration = analysis.duration;
@@ -193,6 +196,12 @@ void reannotate_clip(ClipRecord r, const fs::path& clip, const fs::path& dir, co
 }
 
 }  // namespace
+
+fs::path clip_audio_file(const fs::path& clip) {
+  return first_existing(clip, {"vocal.wav", "vocal.flac", "mix.wav", "audio.wav", "audio.flac", "audio.mp3", "audio.ogg"});
+}
+
+fs::path clip_lyrics_file(const fs::path& clip) { return first_existing(clip, {"lyrics.lrc", "lyrics.srt", "lyrics.txt"}); }
 
 void parse_shard(const std::string& text, int* index, int* count) {
   auto slash = text.find('/');

@@ -114,6 +114,11 @@ MetricSet evaluate_pair(const HeadModel& head, const MotionSequence& gt, const M
     m.lip_sync = lip_sync_correlation(open_gen, fps, *inputs.features, options.lip_sync);
     if (options.references) m.gt_lip_sync = lip_sync_correlation(open_gt, fps, *inputs.features, options.lip_sync);
   }
+  if (inputs.phones && !inputs.phones->empty() && generated.expression_index("mouthClose") >= 0 &&
+      gt.expression_index("mouthClose") >= 0) {
+    m.lips = lip_metrics(generated, *inputs.phones);
+    if (options.references) m.gt_lips = lip_metrics(gt, *inputs.phones);
+  }
   if (inputs.subtitles) {
     m.adherence = subtitle_adherence(head, generated, *inputs.subtitles, options.adherence);
     progress(++step, total, "annotating");
@@ -124,6 +129,39 @@ MetricSet evaluate_pair(const HeadModel& head, const MotionSequence& gt, const M
   }
   return m;
 }
+
+namespace {
+// Pooled closure, mean ratios (see MetricSummary::lips).
+std::optional<LipMetrics> pool_lips(const std::vector<MetricSet>& pairs, bool gt) {
+  std::optional<LipMetrics> out;
+  int n = 0;
+  for (const auto& p : pairs) {
+    const auto& l = gt ? p.gt_lips : p.lips;
+    if (!l) continue;
+    if (!out) out.emplace();
+    out->bilabials += l->bilabials;
+    out->closed += l->closed;
+    out->rounded_spread += l->rounded_spread;
+    out->open_close += l->open_close;
+    out->aperture_r += l->aperture_r;
+    out->vowel_peak_median += l->vowel_peak_median;
+    out->jaw_open_peak_median += l->jaw_open_peak_median;
+    ++n;
+  }
+  if (!out) return out;
+  out->bilabial_closure = out->bilabials ? double(out->closed) / out->bilabials : 0.0;
+  for (double* v : {&out->rounded_spread, &out->open_close, &out->aperture_r, &out->vowel_peak_median, &out->jaw_open_peak_median})
+    *v /= n;
+  return out;
+}
+
+nlohmann::json lips_json(const std::optional<LipMetrics>& l) {
+  if (!l) return nullptr;
+  return {{"bilabials", l->bilabials},           {"bilabial_closure", l->bilabial_closure},
+          {"rounded_spread", l->rounded_spread}, {"open_close", l->open_close},
+          {"aperture_r", l->aperture_r},         {"jaw_open_vowel_peak_median", l->jaw_open_peak_median}};
+}
+}  // namespace
 
 MetricSummary summarize(const std::vector<MetricSet>& pairs, const std::optional<MotionFid>& fid) {
   MetricSummary s;
@@ -173,6 +211,8 @@ MetricSummary summarize(const std::vector<MetricSet>& pairs, const std::optional
   if (s.gt_ba) *s.gt_ba /= gt_ba_n;
   if (s.lip_sync) *s.lip_sync /= lip_n;
   if (s.gt_lip_sync) *s.gt_lip_sync /= gt_lip_n;
+  s.lips = pool_lips(pairs, false);
+  s.gt_lips = pool_lips(pairs, true);
   return s;
 }
 
@@ -197,6 +237,8 @@ std::string metric_set_json(const MetricSet& m) {
       {"gt_lip_sync_r", optional_json(m.gt_lip_sync)},
       {"adherence", adherence_json(m.adherence)},
       {"gt_adherence", adherence_json(m.gt_adherence)},
+      {"lips", lips_json(m.lips)},
+      {"gt_lips", lips_json(m.gt_lips)},
   };
   return j.dump(2);
 }
@@ -218,6 +260,8 @@ std::string metric_summary_json(const MetricSummary& s) {
       {"gt_lip_sync_r", optional_json(s.gt_lip_sync)},
       {"adherence", adherence_json(s.adherence)},
       {"gt_adherence", adherence_json(s.gt_adherence)},
+      {"lips", lips_json(s.lips)},
+      {"gt_lips", lips_json(s.gt_lips)},
   };
   if (s.fid) {
     j["fid_fm"] = s.fid->fid_fm;

@@ -262,6 +262,9 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   if (options.articulation)  // gated by the jaw stage's voice envelope (none with --free-jaw)
     apply_articulation(out, articulation_track(*options.articulation, options.voice ? *options.voice : features,
                                                out.frames(), out.fps, {}, voicing.loud));
+  if (options.report)
+    *options.report = {options.jaw_follows_voice, options.jaw_follows_voice && options.voice != nullptr, voicing.liveliness,
+                       voicing.live, options.articulation ? options.articulation->phones.size() : 0};
   return out;
 }
 

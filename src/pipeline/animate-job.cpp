@@ -6,7 +6,6 @@
 
 #include "think2sing/annotate/subtitle-validator.h"
 #include "think2sing/audio/analysis.h"
-#include "think2sing/audio/live-voice.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
@@ -14,6 +13,7 @@
 #include "think2sing/export/gltf-export.h"
 #include "think2sing/export/livelink-csv.h"
 #include "think2sing/head/head-model.h"
+#include "think2sing/pipeline/song-inputs.h"
 #include "think2sing/model/model-bundle.h"
 #include "think2sing/motion/motion-file.h"
 #include "think2sing/reasoning/llm-reasoner.h"
@@ -58,19 +58,6 @@ class StageClock {
 };
 }  // namespace
 
-ArticulationInput articulation_input(const Analysis& analysis) {
-  ArticulationInput in;
-  in.phones = analysis.phonemes;
-  for (const auto& l : analysis.lines) {
-    if (l.text.empty()) continue;
-    // a word-timed line is sung from its first word's time to its last word's end (an LRC line
-    // lasts until the next one starts, rests included)
-    const double end = !l.words.empty() && l.words.back().end > l.start ? std::min(l.end, l.words.back().end) : l.end;
-    in.lines.emplace_back(l.start, end);
-  }
-  return in;
-}
-
 AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(const std::string&)>& stage_progress) {
   const auto t_start = std::chrono::steady_clock::now();
   if (r.output_dir.empty()) throw UserError("animate: an output directory is required");
@@ -90,15 +77,11 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   auto wrote = [&](const fs::path& p) { result.files.push_back(p); };
 
   // 1. analysis, with the training corpus's global levels (an unseen singer, paper §AGRA)
-  AnalysisOptions analysis_options;
-  analysis_options.lyrics = r.lyrics;
-  analysis_options.language = r.language;
-  analysis_options.vocals = r.vocals;
-  analysis_options.separate_vocals = r.separate_vocals;
-  analysis_options.voice_features = r.generate.jaw_follows_voice;  // the jaw stage's live-voice gate
-  if (index) analysis_options.thresholds = index->thresholds();
-  else if (!bundle.thresholds.empty()) analysis_options.thresholds = load_thresholds(bundle.thresholds);
-  const Analysis analysis = analyze_audio(r.audio, analysis_options, clock.start("analyze"));
+  std::optional<DescriptorThresholds> thresholds;
+  if (index) thresholds = index->thresholds();
+  else if (!bundle.thresholds.empty()) thresholds = load_thresholds(bundle.thresholds);
+  const SongSource song{r.audio, r.vocals, r.separate_vocals, r.lyrics, r.language};
+  const Analysis analysis = analyze_audio(r.audio, song_analysis_options(song, r.generate, thresholds), clock.start("analyze"));
   result.duration = analysis.duration;
   write_file_atomic(r.output_dir / "analysis.json", analysis_json(analysis).dump(2) + "\n");
   wrote(r.output_dir / "analysis.json");
@@ -141,11 +124,10 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   wrote(r.output_dir / "subtitles.srt");
 
   // 3. generator + Intensity2Motion
-  GenerateOptions generate = r.generate;
-  generate.beats = analysis.beats.times;
-  generate.voice = analysis.voice_frames();
   const ArticulationInput articulation = articulation_input(analysis);
-  if (r.articulate && !articulation.phones.empty()) generate.articulation = &articulation;
+  GenerateOptions generate = song_generate_options(analysis, r.generate, r.articulate ? &articulation : nullptr);
+  GenerateReport report;
+  generate.report = &report;
   const MotionSequence motion = generator.generate(analysis.frames, subtitles, generate, clock.start("generate"));
   write_motion(r.output_dir / "motion.npz", motion);
   wrote(r.output_dir / "motion.npz");
@@ -173,10 +155,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
 
   // how far the jaw stage treated the voice as live (motion/jaw-voicing.h), and why
   nlohmann::json jaw_live = nullptr;
-  if (r.generate.jaw_follows_voice && generate.voice) {
-    const double liveliness = pitch_liveliness(*generate.voice);
-    jaw_live = {{"pitch_liveliness_st", liveliness}, {"weight", live_weight(liveliness)}};
-  }
+  if (report.voice_features) jaw_live = {{"pitch_liveliness_st", report.voice_liveliness}, {"weight", report.live_weight}};
   const int overlap = generator.overlap(r.generate);
   const std::vector<int> starts = window_starts(static_cast<int>(motion.frames()), generator.window(), overlap);
   std::vector<int> joins;  // where a window's contribution starts (cross-fade begins) or the previous one ends

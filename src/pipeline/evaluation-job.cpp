@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -18,11 +19,15 @@
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
 #include "think2sing/core/parallel.h"
+#include "think2sing/audio/analysis.h"
 #include "think2sing/dataset/clip-record.h"
+#include "think2sing/dataset/dataset-builder.h"
 #include "think2sing/dataset/dataset-index.h"
 #include "think2sing/head/head-model.h"
+#include "think2sing/io/text-file.h"
 #include "think2sing/model/generator.h"
 #include "think2sing/model/model-bundle.h"
+#include "think2sing/pipeline/song-inputs.h"
 #include "think2sing/reasoning/llm-reasoner.h"
 #include "think2sing/reasoning/sing-cot.h"
 #include "think2sing/report/svg-chart.h"
@@ -33,7 +38,57 @@
 namespace t2s {
 namespace fs = std::filesystem;
 
+struct SongAnalyses {
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<const Analysis>> by_clip;
+};
+
 namespace {
+
+// The song a clip's features were made from, as a user would give it to `animate` (the dataset
+// builder's own choice, ClipRecord::features_from); none when the record predates it or the corpus
+// clip's audio is gone.
+std::optional<SongSource> clip_song_source(const ClipRecord& rec) {
+  if (rec.features_from.empty()) return std::nullopt;
+  const fs::path dir(rec.source_dir);
+  const fs::path voice = clip_audio_file(dir), mix = dir / "mix.wav";
+  if (voice.empty()) {
+    log_warn("eval: clip '{}': no audio in {} any more; its stored features are used", rec.name, dir.string());
+    return std::nullopt;
+  }
+  SongSource song;
+  song.lyrics = clip_lyrics_file(dir);
+  const bool has_mix = fs::exists(mix) && voice != mix;
+  if (rec.features_from == "mix" || rec.features_from == "separated") {
+    song.audio = has_mix ? mix : voice;
+    song.separate_vocals = rec.features_from == "separated";
+  } else {  // the voice file, beats from the mix: animate MIX --vocals VOICE
+    song.audio = has_mix ? mix : voice;
+    if (has_mix) song.vocals = voice;
+  }
+  return song;
+}
+
+// The phones a synthetic clip sings (synth's meta.json "phones": [start, end, IPA, ...]); empty
+// for a clip without them.
+std::vector<LabelledPhone> corpus_phones(const std::string& source_dir) {
+  std::vector<LabelledPhone> out;
+  const fs::path meta_path = fs::path(source_dir) / "meta.json";
+  if (!fs::exists(meta_path)) return out;
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(read_text_file(meta_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(meta_path.string(), std::string("not valid JSON: ") + e.what());
+  }
+  if (!meta.is_object() || !meta.contains("phones")) return out;
+  for (const auto& p : meta["phones"]) {
+    if (!p.is_array() || p.size() < 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_string())
+      throw InputError(meta_path.string(), "a phone must be [start, end, phone, ...]");
+    out.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<std::string>()});
+  }
+  return out;
+}
 struct Row {
   std::string name;
   std::int64_t parameters = 0;
@@ -232,6 +287,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     std::unique_ptr<MotionFeatureMoments> gt;
     bool llm_fell_back = false;
     int passed_round = 0;  // of the offline Sing-CoT run (0: no round passed, or not run)
+    bool as_animate = false;  // analysed and generated as `animate` does (else stored features only)
   };
   struct FirstClip {
     std::string name;
@@ -252,10 +308,33 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     if (gt.head_model != generator.head_model())
       throw UserError("eval: clip '" + clips[c] + "' is on head '" + gt.head_model + "', the model on '" +
                       generator.head_model() + "'");
-    const FrameFeatures features = read_frame_features(dir / "features.t2sf");
-    GenerateOptions g = generate;
-    g.beats = rec.beats;
     ClipResult result;
+    // The song as `animate` analyses and generates it (its beats, the voice's features for the jaw
+    // stage, the lyrics' phonemes for the mouth); a dataset built before features_from was recorded,
+    // or whose corpus has moved: its stored features and beats only.
+    std::shared_ptr<const Analysis> analysis;
+    ArticulationInput articulation;
+    GenerateOptions g = generate;
+    if (const auto song = clip_song_source(rec)) {
+      if (q.analyses) {
+        std::lock_guard lock(q.analyses->mutex);
+        if (auto it = q.analyses->by_clip.find(rec.name); it != q.analyses->by_clip.end()) analysis = it->second;
+      }
+      if (!analysis) {
+        analysis = std::make_shared<const Analysis>(analyze_audio(song->audio, song_analysis_options(*song, generate, idx.thresholds())));
+        if (q.analyses) {
+          std::lock_guard lock(q.analyses->mutex);
+          q.analyses->by_clip[rec.name] = analysis;
+        }
+      }
+      articulation = articulation_input(*analysis);
+      g = song_generate_options(*analysis, generate, q.articulate ? &articulation : nullptr);
+      result.as_animate = true;
+    } else {
+      g.beats = rec.beats;
+    }
+    const FrameFeatures features = analysis ? analysis->frames : read_frame_features(dir / "features.t2sf");
+    const std::vector<LabelledPhone> sung_phones = corpus_phones(rec.source_dir);
     result.gt = std::make_unique<MotionFeatureMoments>(E);
     result.gt->add(gt);
     SingCotOptions cot;
@@ -300,6 +379,7 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       inputs.music_beats_s = &rec.beats;
       inputs.features = &features;
       inputs.subtitles = generated[r].second ? generated[r].second : &rec.subtitles;
+      inputs.phones = &sung_phones;
       EvaluationOptions options;
       options.references = r == 0;  // the GT's own values once per clip
       result.pairs.push_back(evaluate_pair(*head, gt, generated[r].first, inputs, options));
@@ -344,11 +424,12 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
   progress(static_cast<std::int64_t>(clips.size()), static_cast<std::int64_t>(clips.size()), "done");
 
   MotionFeatureMoments gt_moments(E);
-  int llm_fallbacks = 0;
+  int llm_fallbacks = 0, clips_as_animate = 0;
   std::vector<int> passed_by(static_cast<std::size_t>(q.rounds) + 1, 0);  // [k]: clips whose Sing-CoT passed within k rounds
   for (auto& result : results) {
     gt_moments.merge(*result->gt);
     llm_fallbacks += result->llm_fell_back;
+    clips_as_animate += result->as_animate;
     for (int k = std::max(1, result->passed_round); result->passed_round > 0 && k <= q.rounds; ++k) ++passed_by[static_cast<std::size_t>(k)];
     for (std::size_t r = 0; r < rows.size(); ++r) {
       rows[r].pairs.push_back(std::move(result->pairs[r]));
@@ -362,6 +443,8 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
                            {"model", bundle.model.string()}, {"seed", q.seed}, {"guidance", q.guidance},
                            {"region_guidance", {generate.region_weight(0), generate.region_weight(1), generate.region_weight(2), generate.region_weight(3)}},
                            {"jaw_follows_voice", generate.jaw_follows_voice},
+                           {"articulate", q.articulate},
+                           {"clips_as_animate", clips_as_animate},
                            {"rows", nlohmann::json::array()},
                            {"missing_baselines", missing}};
   if (q.llm) report["llm"] = {{"url", q.llm->url}, {"model", q.llm->model}, {"offline_fallbacks", llm_fallbacks}};
@@ -410,8 +493,10 @@ nlohmann::json run_evaluation_seeds(const EvaluationRequest& request, const std:
   // row -> metric path -> the values over the seeds, in seed order
   std::vector<std::string> order;
   std::map<std::string, std::map<std::string, std::vector<double>>> values;
+  const auto analyses = request.analyses ? request.analyses : std::make_shared<SongAnalyses>();
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     EvaluationRequest q = request;
+    q.analyses = analyses;
     q.seed = seeds[i];
     q.output_dir = request.output_dir / ("seed-" + std::to_string(seeds[i]));
     const auto rows = run_evaluation(q, ProgressFn([&](std::int64_t step, std::int64_t total, std::string_view what) {

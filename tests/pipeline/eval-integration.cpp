@@ -101,6 +101,43 @@ TEST(EvalCommand, ParallelClipsGiveTheReportOfOneWorker) {
   }
 }
 
+// eval scores the motion a user gets: the model row's motion for a clip is animate's for the same
+// song, lyrics, subtitles and seed (one code path: the jaw stage with the voice's features and the
+// articulation layer on the lyrics' phonemes), and the synthetic clips' sung phones give lip metrics.
+TEST(EvalCommand, ScoresTheMotionAnimateMakes) {
+  std::string error;
+  const fs::path root = eval_corpus(&error);
+  ASSERT_TRUE(error.empty()) << error;
+  const fs::path out = test::scratch_dir("eval-as-animate");
+  auto r = test::run_think2sing("--threads 1 eval '" + (root / "data").string() + "' --split all --rows gt --max-clips 1 --write-motion -o '" +
+                                (out / "eval").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = nlohmann::json::parse(test::read_file(out / "eval" / "metrics.json"));
+  ASSERT_EQ(report.at("clips").size(), 1u);
+  const std::string clip = report["clips"][0];
+  EXPECT_EQ(report.at("clips_as_animate").get<int>(), 1);
+  const auto& lips = report["rows"][1]["metrics"].at("lips");
+  ASSERT_TRUE(lips.is_object()) << report.dump(2);
+  EXPECT_GT(lips.at("bilabials").get<int>(), 0);
+  EXPECT_GE(lips.at("bilabial_closure").get<double>(), 0.5);
+  const auto& gt_lips = report["rows"][0]["metrics"].at("gt_lips");  // the references, once per clip
+  EXPECT_DOUBLE_EQ(gt_lips.at("bilabial_closure").get<double>(), 1.0);  // the performer seals every m/b/p
+  const fs::path song = root / "corpus" / clip;
+  auto a = test::run_think2sing("--threads 1 animate '" + (song / "mix.wav").string() + "' --vocals '" + (song / "vocal.wav").string() +
+                                "' --lyrics '" + (song / "lyrics.lrc").string() + "' --subtitles '" +
+                                (root / "data" / "clips" / clip / "subtitles.srt").string() + "' --seed 0 --no-video -o '" +
+                                (out / "animate").string() + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const MotionSequence from_eval = read_motion(out / "eval" / "motion" / clip / "think2sing-gt-subtitles.npz");
+  const MotionSequence from_animate = read_motion(out / "animate" / "motion.npz");
+  ASSERT_EQ(from_eval.frames(), from_animate.frames());
+  float worst = 0.0f;
+  for (std::size_t i = 0; i < from_eval.expression.size(); ++i) worst = std::max(worst, std::abs(from_eval.expression[i] - from_animate.expression[i]));
+  for (std::size_t i = 0; i < from_eval.jaw_pose.size(); ++i) worst = std::max(worst, std::abs(from_eval.jaw_pose[i] - from_animate.jaw_pose[i]));
+  for (std::size_t i = 0; i < from_eval.neck_pose.size(); ++i) worst = std::max(worst, std::abs(from_eval.neck_pose[i] - from_animate.neck_pose[i]));
+  EXPECT_LT(worst, 1e-4f);
+}
+
 // --baselines all: a row for every baseline beside the model (NAME-<variant>.t2s), each conditioned
 // as it was trained; the missing ones are listed in metrics.json and named in a warning.
 TEST(EvalCommand, BaselinesAllAddsTheBundlesBaselines) {

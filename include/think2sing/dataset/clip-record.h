@@ -37,6 +37,10 @@ struct ClipRecord {
   std::string singer_id;
   std::string split;       // the corpus' own split ("train"/"test", meta.json; e.g. a lyric-disjoint synth) or empty
   std::string source_dir;  // the corpus clip folder (absolute)
+  // What the model's features (features.t2sf) were made from: "vocal" (the clip's voice file), "mix"
+  // (its mix.wav) or "separated" (the mix's vocal estimate); empty in datasets built before it was
+  // recorded. `eval` analyses the clip the same way (pipeline/song-inputs.h).
+  std::string features_from;
   std::string head_model;
   double duration = 0.0;
   double fps = 30.0;

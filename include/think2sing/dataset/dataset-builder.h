@@ -39,6 +39,11 @@ struct DatasetBuildSummary {
   int total_clips = 0;  // in the index afterwards
 };
 
+// A corpus clip's voice (the first of vocal.wav, vocal.flac, mix.wav, audio.wav/.flac/.mp3/.ogg)
+// and lyrics (lyrics.lrc, .srt, .txt) as `dataset build` reads them; empty when it has none.
+std::filesystem::path clip_audio_file(const std::filesystem::path& clip);
+std::filesystem::path clip_lyrics_file(const std::filesystem::path& clip);
+
 // Parses "--shard i/n" ("0/4"); throws UserError when malformed.
 void parse_shard(const std::string& text, int* index, int* count);
 

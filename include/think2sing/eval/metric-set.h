@@ -22,6 +22,7 @@
 #include "think2sing/core/progress.h"
 #include "think2sing/eval/beat-alignment.h"
 #include "think2sing/eval/freeze-rate.h"
+#include "think2sing/eval/lip-articulation.h"
 #include "think2sing/eval/lip-sync.h"
 #include "think2sing/eval/motion-fid.h"
 #include "think2sing/eval/subtitle-adherence.h"
@@ -38,6 +39,7 @@ struct EvaluationInputs {
   const std::vector<double>* music_beats_s = nullptr;      // BA: beat times, seconds
   const FrameFeatures* features = nullptr;                 // lip-sync proxy: loudness_dbfs
   const std::vector<MotionSubtitle>* subtitles = nullptr;  // adherence: the conditioning subtitles
+  const std::vector<LabelledPhone>* phones = nullptr;      // lip metrics: the sung phones (e.g. meta.json's)
 };
 
 struct EvaluationOptions {
@@ -58,6 +60,7 @@ struct MetricSet {
   std::optional<double> ba, gt_ba;
   std::optional<double> lip_sync, gt_lip_sync;
   std::optional<SubtitleAdherence> adherence, gt_adherence;
+  std::optional<LipMetrics> lips, gt_lips;  // with EvaluationInputs::phones, on a head with ARKit channels
 };
 
 // Every per-sequence metric of `generated` against `gt` on `head`. Throws UserError when the
@@ -79,6 +82,9 @@ struct MetricSummary {
   double fdd_paper() const { return 100.0 * fdd_mm2; }
   std::optional<double> ba, gt_ba, lip_sync, gt_lip_sync;
   std::optional<SubtitleAdherence> adherence, gt_adherence;
+  // Lip metrics (eval/lip-articulation.h) over the sequences that have them: bilabial closure pooled
+  // (closed / all /m b p/), the ratios, aperture r and the JawOpen vowel-peak median as means.
+  std::optional<LipMetrics> lips, gt_lips;
   std::optional<MotionFid> fid;  // from the set's MotionFeatureMoments, when given
 };
 

@@ -34,6 +34,15 @@
 
 namespace t2s {
 
+// What generate() did after sampling (run.json's jaw_live): filled when GenerateOptions::report is set.
+struct GenerateReport {
+  bool jaw_stage = false;        // the jaw stage ran
+  bool voice_features = false;   // ... with the voice's own features
+  double voice_liveliness = 0.0; // JawVoicing::liveliness (semitones)
+  double live_weight = 0.0;      // JawVoicing::live
+  std::size_t phonemes = 0;      // the articulation layer's phones (0: audio-only mouth)
+};
+
 struct GenerateOptions {
   std::uint64_t seed = 0;
   double guidance = 1.5;  // classifier-free guidance w (1 = conditional only, half the cost)
@@ -64,6 +73,7 @@ struct GenerateOptions {
   // The lyrics' timed phonemes and sung lines (motion/articulation.h): the mouth sings the words
   // over what Intensity2Motion and the jaw stage made; null = audio-only articulation. Not owned.
   const ArticulationInput* articulation = nullptr;
+  GenerateReport* report = nullptr;  // not owned; filled by generate()
 };
 
 // Soft limit of the generated neck pose per axis: values pass unchanged up to `knee` and are

@@ -22,8 +22,6 @@
 
 namespace t2s {
 
-struct Analysis;  // audio/analysis.h
-
 struct AnimateRequest {
   std::filesystem::path audio;
   std::filesystem::path lyrics;      // optional: .lrc/.srt/.txt
@@ -47,9 +45,6 @@ struct AnimateResult {
   nlohmann::json run;                        // the content of run.json
   double duration = 0.0;                     // seconds of audio
 };
-
-// The articulation layer's input from an analysis: its timed phonemes and its texted lines.
-ArticulationInput articulation_input(const Analysis& analysis);
 
 // The stages, in order, as named to `stage_progress` and in run.json's timings.
 inline const std::vector<std::string> kAnimateStages = {"analyze", "subtitles", "generate", "export", "video"};

@@ -21,6 +21,7 @@
 // with `write_motion` every row's motion per clip (to annotate or render, e.g. what the oracle draws).
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -38,6 +39,8 @@
 
 namespace t2s {
 
+struct SongAnalyses;  // the clips' song analyses, kept across runs (evaluation-job.cpp)
+
 struct EvaluationRequest {
   std::filesystem::path data_dir;
   std::string split = "test";
@@ -51,11 +54,15 @@ struct EvaluationRequest {
   double guidance = GenerateOptions{}.guidance;  // classifier-free guidance of every generated row
   std::array<double, 4> region_guidance = GenerateOptions{}.region_guidance;  // per region (< 0: `guidance`)
   bool jaw_follows_voice = GenerateOptions{}.jaw_follows_voice;  // every generated row
+  bool articulate = true;  // the mouth sings the lyrics' phonemes, as `animate` does (false: --audio-mouth)
   bool gt_rows_only = false;
   int max_clips = 0;           // > 0: only the first N clips of the split (name order)   // only mean GT and the model with GT subtitles (plus baselines/oracle when asked)
   std::filesystem::path output_dir;  // metrics.json, metrics.md, index.html
   bool write_motion = false;  // also output_dir/motion/CLIP/ROW.npz: every row's motion (ROW: row_file_name)
   int threads = 0;  // clips evaluated at once (0 = one per core); the report does not depend on it
+  // Each clip's song analysis (it does not depend on the seed or the model), shared by the runs
+  // given the same cache (run_evaluation_seeds makes one); null = analysed per run.
+  std::shared_ptr<SongAnalyses> analyses;
 };
 
 struct EvaluationRow {
