@@ -14,6 +14,7 @@
 #include "think2sing/core/log.h"
 #include "think2sing/export/mesh-normals.h"
 #include "think2sing/head/linear-head-model.h"
+#include "think2sing/motion/arkit-range.h"
 #include "think2sing/motion/rotation.h"
 
 namespace t2s {
@@ -270,7 +271,10 @@ void add_animation(GlbBuilder& glb, const MotionSequence& motion, const LinearHe
     samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
   };
   if (motion.num_expressions > 0) {
-    channel(glb.add_float_accessor(motion.expression, "SCALAR", 0, false), kMeshNode, "weights");
+    std::vector<float> weights = motion.expression;  // in ARKit's range, as livelink.csv writes them
+    if (head.expression_names().size() >= motion.num_expressions)
+      fold_to_arkit_range(weights.data(), frames, motion.num_expressions, head.expression_names());
+    channel(glb.add_float_accessor(weights, "SCALAR", 0, false), kMeshNode, "weights");
   }
   const JointTracks tracks = joint_tracks(motion, head, rest);
   for (std::size_t j = 0; j < kNumJoints; ++j) {

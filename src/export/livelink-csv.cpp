@@ -11,6 +11,7 @@
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/head/builtin-head.h"
+#include "think2sing/motion/arkit-range.h"
 #include "think2sing/motion/rotation.h"
 
 namespace t2s {
@@ -95,11 +96,13 @@ void write_livelink_csv(const std::filesystem::path& out, const MotionSequence& 
   for (auto c : columns) fmt::format_to(std::back_inserter(text), ",{}", c);
   text += '\n';
   const std::size_t e = motion.num_expressions;
+  std::vector<float> weights = motion.expression;  // in ARKit's range, as head.glb animates them
+  fold_to_arkit_range(weights.data(), motion.frames(), e, names);
   std::array<double, kLiveLinkColumns> row;
   for (std::size_t t = 0; t < motion.frames(); ++t) {
     row.fill(0.0);
     for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
-      if (source[c] >= 0) row[c] = motion.expression[t * e + static_cast<std::size_t>(source[c])];
+      if (source[c] >= 0) row[c] = weights[t * e + static_cast<std::size_t>(source[c])];
     }
     const HeadPose pose = HeadModel::frame_pose(motion, t, {});
     if (jaw_from_pose) row[kJawOpen] = pose.jaw[0] / kLiveLinkJawOpenRadians;

@@ -12,6 +12,7 @@
 #include "think2sing/intensity/motion-intensity.h"
 #include "think2sing/model/checkpoint-file.h"
 #include "think2sing/model/model-inputs.h"
+#include "think2sing/motion/arkit-range.h"
 #include "think2sing/motion/jaw-voicing.h"
 #include "think2sing/runtime/build-info.h"
 
@@ -262,6 +263,7 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   if (options.articulation)  // gated by the jaw stage's voice envelope (none with --free-jaw)
     apply_articulation(out, articulation_track(*options.articulation, options.voice ? *options.voice : features,
                                                out.frames(), out.fps, {}, voicing.loud));
+  fold_to_arkit_range(out);  // what glb and livelink.csv will carry (motion/arkit-range.h)
   if (options.report)
     *options.report = {options.jaw_follows_voice, options.jaw_follows_voice && options.voice != nullptr, voicing.liveliness,
                        voicing.live, options.articulation ? options.articulation->phones.size() : 0};
