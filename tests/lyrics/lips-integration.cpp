@@ -3,6 +3,7 @@
 // the phone labels their source ships (NAME.phones). Also the user errors of the lyrics' side.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -43,6 +44,36 @@ TEST(RealLips, WordTimedSingingClosesOnBilabialsRoundsAndOpens) {
     EXPECT_GE(m["open_close"].get<double>(), 1.5) << name;
     EXPECT_GE(m["jaw_open_peak_median"].get<double>(), 0.3) << name;
   }
+}
+
+// The same voice under a band (a constructed mix, SOURCES.md): with word times the mouth still sings
+// the words (measured with the model before the lips retrain: 14/18 closed, 6.4, 1.85, JawOpen peak
+// 0.63) and the jaw moves inside the lines, not with the band between them (std 4.8x inside the lines).
+TEST(RealLips, WordTimedSingingUnderABandStillSings) {
+  const std::string name = "nitsong070_004_vibeace_ja_band";
+  const json m = lips(name, name + ".lrc");
+  ASSERT_FALSE(m.is_null());
+  EXPECT_GE(m["bilabial_closure"].get<double>(), 0.7);
+  EXPECT_GE(m["rounded_spread"].get<double>(), 2.0);
+  EXPECT_GE(m["open_close"].get<double>(), 1.5);
+  EXPECT_GE(m["jaw_open_peak_median"].get<double>(), 0.3);
+  const t2s::MotionSequence motion = t2s::read_motion(t2s::test::scratch_path("lips-" + name + "-lrc") / "motion.npz");
+  const json ann = json::parse(t2s::test::read_file(kReal / (name + ".json")));
+  std::vector<double> in, out;
+  for (std::size_t t = 0; t < motion.frames(); ++t) {
+    const double time = t / motion.fps;
+    bool inside = false;
+    for (const auto& l : ann["lines"]) inside |= time >= l["start"].get<double>() && time <= l["end"].get<double>();
+    (inside ? in : out).push_back(motion.jaw_pose[3 * t]);
+  }
+  auto sd = [](const std::vector<double>& v) {
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x / v.size();
+    for (double x : v) ss += (x - mean) * (x - mean) / v.size();
+    return std::sqrt(ss);
+  };
+  ASSERT_GT(out.size(), 30u);
+  EXPECT_GE(sd(in), 3.0 * sd(out)) << in.size() << " frames in the lines, " << out.size() << " outside";
 }
 
 TEST(RealLips, PlainLyricsStillSingAndTheAudioMouthDoesNot) {
