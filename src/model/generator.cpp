@@ -255,10 +255,15 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
       out.neck_pose[static_cast<std::size_t>(f) * 3 + j] = static_cast<float>(
           limit_neck_angle(xa[f][j] * g.stats.neck_std[j] + g.stats.neck_mean[j], limits[j].knee, limits[j].limit));
   denormalise_motion(m_all.cpu().contiguous(), g.stats, E, out);
+  finish_motion(out, features, options);
+  return out;
+}
+
+void Generator::finish_motion(MotionSequence& out, const FrameFeatures& features, const GenerateOptions& options) const {
   JawVoicing voicing;
   if (options.jaw_follows_voice) {
     voicing = jaw_voicing(features, options.voice);
-    apply_jaw_voicing(out, voicing, g.stats.motion_mean[static_cast<std::size_t>(E)]);
+    apply_jaw_voicing(out, voicing, impl_->stats.motion_mean[static_cast<std::size_t>(impl_->config.num_expressions)]);
   }
   if (options.articulation)  // gated by the jaw stage's voice envelope (none with --free-jaw)
     apply_articulation(out, articulation_track(*options.articulation, options.voice ? *options.voice : features,
@@ -267,7 +272,6 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
   if (options.report)
     *options.report = {options.jaw_follows_voice, options.jaw_follows_voice && options.voice != nullptr, voicing.liveliness,
                        voicing.live, options.articulation ? options.articulation->phones.size() : 0};
-  return out;
 }
 
 MotionSequence Generator::map_intensities(const std::vector<float>& proxy, double fps, IntensityRange range) const {

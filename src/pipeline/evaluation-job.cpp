@@ -242,6 +242,9 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
       for (IntensityRange range : ranges) {
         MotionSequence m = generator.map_intensities(proxy, gt.fps, range);
         std::copy_n(gt.neck_pose.begin(), std::min(gt.neck_pose.size(), m.neck_pose.size()), m.neck_pose.begin());
+        GenerateOptions finish = g;
+        finish.report = nullptr;
+        generator.finish_motion(m, features, finish);  // the generated rows' jaw stage, articulation and range
         generated.push_back({std::move(m), &rec.subtitles});
       }
     }

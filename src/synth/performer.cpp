@@ -21,12 +21,15 @@ constexpr double kDeg = M_PI / 180.0;
 // a frown's AU (median 0.41, up to 0.47, so a model's small overshoot read as "strongly"), a brow
 // raise's AU is its weight (median 0.34, near the 0.25 floor). Frowns now rise 0.24-0.32 and the
 // brows 0.31-0.41, so both land near 0.37, the band's middle; a smile (median 0.41) is left as it was.
+// With the singing mouth (the articulation layer, 2026-12-24) singing adds less to a frown's AU (about
+// 0.05: the twelfth retrain's corpus, frowns at 0.24-0.32, had slight frowns rising 0.330 on the corpus
+// test's 12 songs), so frowns now rise 0.285-0.365 to land near 0.375 again.
 struct HeightRange {
   double low, high;
   double draw(double unit) const { return low + (high - low) * unit; }
 };
 constexpr HeightRange kSlightExpression{0.28, 0.38};  // smiles
-constexpr HeightRange kSlightFrown{0.24, 0.32};
+constexpr HeightRange kSlightFrown{0.285, 0.365};
 constexpr HeightRange kSlightBrow{0.31, 0.41};
 constexpr HeightRange kStrongExpression{0.72, 0.95};
 

@@ -113,6 +113,12 @@ class Generator {
   MotionSequence generate(const FrameFeatures& features, const std::vector<MotionSubtitle>& subtitles,
                           const GenerateOptions& options, const Progress& progress = {}) const;
 
+  // The stages generate() runs after sampling, in place: the jaw stage (options.jaw_follows_voice,
+  // with options.voice), the articulation layer (options.articulation), ARKit's range; fills
+  // options.report. For a motion made another way (eval's oracle rows), so that it is scored as a
+  // generated one is. `features` are what the model heard, on the motion's frames.
+  void finish_motion(MotionSequence& motion, const FrameFeatures& features, const GenerateOptions& options) const;
+
   // Intensity2Motion alone (the oracle diagnostic of `eval --oracle`): the proxy of a dataset clip's
   // intensity.npz — arch 1: amplitudes dL [T * 42], arch 2: signed displacements [T * 84], metres
   // (proxy_dims() per frame) -> expression and jaw at `fps`, in the generation windows of generate()
