@@ -109,7 +109,7 @@ TEST(TrainingData, TheNeckLimitKneesAtTheCorpussP99PerAxis) {
   const std::vector<float> p99 = neck_p99(clips);
   ASSERT_EQ(p99.size(), 3u);
   EXPECT_FLOAT_EQ(p99[0], 1e-3f);  // pitch never moves: the floor
-  EXPECT_FLOAT_EQ(p99[1], 0.099f);  // 198 of the 200 frames are under it
+  EXPECT_FLOAT_EQ(p99[1], 0.098f);  // core/quantile.h: the 200 sorted |yaw| at index floor(0.99 x 199) = 197
   EXPECT_FLOAT_EQ(p99[2], 0.2f);
   NormStats st = compute_norm_stats(clips, 40);
   EXPECT_EQ(st.neck_p99, p99);
