@@ -85,9 +85,14 @@ TEST(RealLips, PlainLyricsStillSingAndTheAudioMouthDoesNot) {
   EXPECT_GE(sung["bilabial_closure"].get<double>(), 0.7);
   EXPECT_GE(sung["rounded_spread"].get<double>(), 2.0);
   EXPECT_GE(sung["open_close"].get<double>(), 1.5);
-  // what the layer adds over the audio-driven mouth, measured on the same run
-  EXPECT_LT(audio["rounded_spread"].get<double>(), 1.0);
-  EXPECT_LT(audio["open_close"].get<double>(), 1.2);
+  // What the layer adds over the audio-driven mouth, measured on the same song. Since the thirteenth
+  // retrain (a corpus whose performer sings) the generator's own mouth rounds too (rounded/spread 0.44
+  // -> 3.3, open/close 1.04 -> 1.10, closure 11/18), so the layer is held to more than the audio, not to
+  // a fixed bar: 6.4 / 1.63 / 15 of 18 here.
+  EXPECT_GT(sung["rounded_spread"].get<double>(), 1.5 * audio["rounded_spread"].get<double>());
+  EXPECT_GT(sung["open_close"].get<double>(), audio["open_close"].get<double>() + 0.3);
+  EXPECT_GT(sung["bilabial_closure"].get<double>(), audio["bilabial_closure"].get<double>());
+  EXPECT_LT(audio["open_close"].get<double>(), 1.3);
 }
 
 TEST(LyricsErrors, AWordWithoutPhonemesWarnsByNameAndOutOfOrderWordTimesAreExit2) {
