@@ -195,6 +195,20 @@ if oracle_fixed and gt:
         out.append(f"| {label} | {m['lve_mm']:.3f} | {m['fve_mm']:.3f} | {f1(m):.3f} | "
                    + " | ".join(f"{a[r]['f1']:.3f}" if r in a else "–" for r in ("eyebrows", "eyes", "mouth", "neck")) + " |")
     out.append("")
+if any(m.get("lips") for m in rows.values()):
+    out.append("## The mouth sings the words (lip metrics against the sung phones, seed 0)\n")
+    out.append("Every row against the phones Festival sings (`meta.json` `phones`; docs/METRICS.md, \"Lip articulation\"); "
+               "each row is generated as `animate` would, so where the lyrics' phonemes are known the articulation "
+               "layer shapes the mouth of every row alike.\n")
+    out.append("| method | bilabials | closed | rounded / spread | open / close | aperture r | JawOpen vowel peak |\n"
+               "| --- | --- | --- | --- | --- | --- | --- |")
+    ref = mean_gt.get("gt_lips") if mean_gt else None
+    for name, m in [("ground truth", {"lips": ref})] + list(rows.items()):
+        l = m.get("lips")
+        if l:
+            out.append(f"| {name} | {l['bilabials']} | {l['bilabial_closure']:.3f} | {l['rounded_spread']:.2f} | "
+                       f"{l['open_close']:.2f} | {l['aperture_r']:.3f} | {l['jaw_open_vowel_peak_median']:.3f} |")
+    out.append("")
 seeds_md = results / "seeds" / "seeds.md"
 if seeds_md.exists():
     out.append("## Over sampling seeds (`eval --rows gt --seeds …`)\n")
