@@ -22,7 +22,7 @@ constexpr double kDeg = M_PI / 180.0;
 // raise's AU is its weight (median 0.34, near the 0.25 floor). Frowns now rise 0.24-0.32 and the
 // brows 0.31-0.41, so both land near 0.37, the band's middle; a smile (median 0.41) is left as it was.
 // With the singing mouth (the articulation layer, 2026-12-24) singing adds less to a frown's AU (about
-// 0.05: the twelfth retrain's corpus, frowns at 0.24-0.32, had slight frowns rising 0.330 on the corpus
+// 0.05: the thirteenth retrain's corpus, frowns at 0.24-0.32, had slight frowns rising 0.330 on the corpus
 // test's 12 songs), so frowns now rise 0.285-0.365 to land near 0.375 again.
 struct HeightRange {
   double low, high;
