@@ -56,13 +56,9 @@ std::optional<SongSource> clip_song_source(const ClipRecord& rec) {
   SongSource song;
   song.lyrics = clip_lyrics_file(dir);
   const bool has_mix = fs::exists(mix) && voice != mix;
-  if (rec.features_from == "mix" || rec.features_from == "separated") {
-    song.audio = has_mix ? mix : voice;
-    song.separate_vocals = rec.features_from == "separated";
-  } else {  // the voice file, beats from the mix: animate MIX --vocals VOICE
-    song.audio = has_mix ? mix : voice;
-    if (has_mix) song.vocals = voice;
-  }
+  song.audio = has_mix ? mix : voice;
+  song.separate_vocals = rec.features_from == "separated";
+  if (rec.features_from == "vocal" && has_mix) song.vocals = voice;  // animate MIX --vocals VOICE
   return song;
 }
 
@@ -210,7 +206,8 @@ std::vector<EvaluationRow> run_evaluation(const EvaluationRequest& q, const Prog
     } else {
       g.beats = rec.beats;
     }
-    const FrameFeatures features = analysis ? analysis->frames : read_frame_features(dir / "features.t2sf");
+    const FrameFeatures stored = analysis ? FrameFeatures{} : read_frame_features(dir / "features.t2sf");
+    const FrameFeatures& features = analysis ? analysis->frames : stored;
     const std::vector<LabelledPhone> sung_phones = corpus_phones(rec.source_dir);
     result.gt = std::make_unique<MotionFeatureMoments>(E);
     result.gt->add(gt);

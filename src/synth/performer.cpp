@@ -182,6 +182,17 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
   // mouth at inference from the lyrics, so the corpus teaches the generator's audio-only mouth what
   // the words ask. Its voice: the vocal's loudness and the score's pitch.
   const auto& notes = timing.notes;
+  struct LineSpan {
+    double start = 1e9, end = 0.0;  // first note's start, last note's end
+    int peak_midi = -1;             // -1: the line has no notes
+  };
+  std::vector<LineSpan> spans(score.lines.size());
+  for (const auto& note : notes) {
+    auto& span = spans[static_cast<std::size_t>(note.line)];
+    span.start = std::min(span.start, note.start);
+    span.end = std::max(span.end, note.end);
+    span.peak_midi = std::max(span.peak_midi, note.midi);
+  }
   ArticulationTrack mouth;
   {
     FrameFeatures voice;
@@ -194,13 +205,8 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
     }
     ArticulationInput in;
     in.phones = score_phones(score, timing);
-    std::vector<std::pair<double, double>> line_spans(score.lines.size(), {1e9, 0.0});
-    for (const auto& note : notes) {
-      auto& span = line_spans[static_cast<std::size_t>(note.line)];
-      span = {std::min(span.first, note.start), std::max(span.second, note.end)};
-    }
-    for (const auto& span : line_spans)
-      if (span.second > span.first) in.lines.push_back(span);
+    for (const auto& span : spans)
+      if (span.end > span.start) in.lines.emplace_back(span.start, span.end);
     mouth = articulation_track(in, voice, n, fps);
     for (auto& j : mouth.jaw_open) j *= static_cast<float>(0.8 + 0.3 * ex);
     // the lower lip follows the jaw down
@@ -212,17 +218,6 @@ MotionSequence perform(const Score& score, const ScoreTiming& timing, const std:
   // --- Lines: emotion-driven smiles, frowns and brows; pitch leaps and climaxes; eyes; head.
   const EyeWeights eyes = calibrate_eyes(head);
   const double beat = score.beat_seconds();
-  struct LineSpan {
-    double start = 1e9, end = 0.0;  // first note's start, last note's end
-    int peak_midi = -1;             // -1: the line has no notes
-  };
-  std::vector<LineSpan> spans(score.lines.size());
-  for (const auto& note : notes) {
-    auto& span = spans[static_cast<std::size_t>(note.line)];
-    span.start = std::min(span.start, note.start);
-    span.end = std::max(span.end, note.end);
-    span.peak_midi = std::max(span.peak_midi, note.midi);
-  }
   for (std::size_t li = 0; li < score.lines.size(); ++li) {
     const auto& line = score.lines[li];
     const double ls = spans[li].start, le = spans[li].end;
