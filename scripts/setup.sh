@@ -23,6 +23,8 @@ PACKAGES=(
   # storage, HTTP, JSON, CLI, formatting, linear algebra, compression
   libsqlite3-dev libcpp-httplib-dev libssl-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libeigen3-dev zlib1g-dev
+  # glTF avatars (export --avatar): tinygltf reads and checks them
+  libtinygltf-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-scipy ffmpeg
   # fuzzing (make fuzz: clang's libFuzzer and sanitizer runtimes)

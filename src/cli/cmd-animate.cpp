@@ -29,6 +29,7 @@ struct AnimateOptions {
   std::string device = "auto";
   bool no_video = false;
   bool free_jaw = false;
+  std::string head;
   std::string output;
 };
 
@@ -54,6 +55,7 @@ void run_animate_command(const AnimateOptions& o) {
   r.generate.overlap = o.overlap;
   r.device = o.device;
   r.video = !o.no_video;
+  r.head = o.head;
   r.output_dir = o.output;
   std::unique_ptr<ProgressBar> bar;  // one bar per stage
   const AnimateResult result = run_animate(r, [&](const std::string& stage) {
@@ -90,6 +92,7 @@ void add_animate_command(CLI::App& root, CommandRegistry& registry) {
       ->check(CLI::Range(-1, 4096));
   add_device_option(cmd, &o->device);
   cmd->add_flag("--no-video", o->no_video, "Skip preview.mp4");
+  add_head_option(cmd, &o->head);  // the head head.glb and preview.mp4 show; empty: the ICT head
   add_output_option(cmd, &o->output, "directory");
   registry.add(cmd, [o] { run_animate_command(*o); });
 }

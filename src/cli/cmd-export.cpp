@@ -10,6 +10,8 @@
 #include "think2sing/export/livelink-csv.h"
 #include "think2sing/export/obj-sequence.h"
 #include "think2sing/head/builtin-head.h"
+#include "think2sing/head/display-head.h"
+#include "think2sing/head/ict-head.h"
 #include "think2sing/head/head-model.h"
 #include "think2sing/motion/motion-file.h"
 
@@ -52,6 +54,18 @@ std::shared_ptr<const HeadModel> export_head(const ExportOptions& o, const Motio
   return head;
 }
 
+// The head and motion to export: a motion made for an ARKit-named head is shown on the ICT head
+// in a mesh (glb, obj-seq) by default, like render, and drives any ARKit-named head --head names;
+// other motions, and Live Link's columns, export on the head they name (export_head).
+ShownMotion export_target(const ExportOptions& o, const MotionSequence& motion) {
+  const bool arkit_motion = motion.head_model == kBuiltinHeadId || motion.head_model == kIctHeadId;
+  const bool mesh = o.format == "glb" || o.format == "obj-seq";
+  if (arkit_motion && (o.head.empty() ? mesh : !load_head_model(o.head)->expression_names().empty())) {
+    return show_motion(motion, o.head);
+  }
+  return {export_head(o, motion), motion};
+}
+
 void run_export(const ExportOptions& o) {
   MotionSequence motion = read_motion(o.motion);
   if (o.format == "npz") {
@@ -62,7 +76,9 @@ void run_export(const ExportOptions& o) {
              motion.num_expressions);
     return;
   }
-  const auto head = export_head(o, motion);
+  const ShownMotion target = export_target(o, motion);
+  const auto& head = target.head;
+  motion = target.motion;
   const auto start = std::chrono::steady_clock::now();
   if (o.format == "glb") {
     write_glb(o.output, motion, *head);
@@ -87,11 +103,11 @@ void add_export_command(CLI::App& root, CommandRegistry& registry) {
   add_motion_input(cmd, &o->motion);
   cmd->add_option("--format", o->format,
                   "Output format: glb (skinned, morphing head + animation; glTF 2.0), livelink (Live Link Face CSV "
-                  "for Unreal; built-in head only), npz (canonical motion file), obj-seq (one OBJ per frame into "
-                  "the directory -o)")
+                  "for Unreal; ARKit-named heads), npz (canonical motion file), obj-seq (one OBJ per frame into "
+                  "the directory -o); glb and obj-seq show the ICT head unless --head names another")
       ->check(CLI::IsMember({"glb", "livelink", "npz", "obj-seq"}))
       ->capture_default_str();
-  add_head_option(cmd, &o->head);  // empty: the head the motion names
+  add_head_option(cmd, &o->head);  // empty: glb and obj-seq on the ICT head, livelink on the head the motion names
   add_output_option(cmd, &o->output, "file (or directory for obj-seq)");
   registry.add(cmd, [o] { run_export(*o); });
 }

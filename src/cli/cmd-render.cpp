@@ -9,7 +9,9 @@
 #include "progress-bar.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/head/display-head.h"
 #include "think2sing/head/head-model.h"
+#include "think2sing/head/ict-head.h"
 #include "think2sing/head/linear-head-model.h"
 #include "think2sing/motion/motion-file.h"
 #include "think2sing/render/head-gallery.h"
@@ -22,14 +24,14 @@ struct RenderOptions {
   std::string audio;
   std::string compare;
   std::string subtitles;
-  std::string head = "t2s-head-v1";
+  std::string head;  // empty: the ICT head (head/display-head.h)
   int size = 512;
   bool gallery = false;
   std::string output;
 };
 
 void run_gallery(const RenderOptions& o) {
-  auto head = load_head_model(o.head);
+  auto head = load_head_model(o.head.empty() ? std::string(kIctHeadId) : o.head);
   const auto* linear = dynamic_cast<const LinearHeadModel*>(head.get());
   static const std::vector<float> kNoColors;
   const auto paths = write_head_gallery(*head, linear ? linear->vertex_colors() : kNoColors, o.output, o.size);
@@ -43,15 +45,16 @@ void run_video(const RenderOptions& o) {
   if (ext != ".mp4") throw UserError("render: the output must be an .mp4 file, not '" + o.output + "'");
   if (o.size % 2) throw UserError("render: --size must be even (H.264 yuv420p), not " + std::to_string(o.size));
 
-  auto head = load_head_model(o.head);
-  const MotionSequence motion = read_motion(o.motion);
+  const ShownMotion shown = show_motion(read_motion(o.motion), o.head);
+  const MotionSequence& motion = shown.motion;
+  const auto& head = shown.head;
   std::optional<MotionSequence> compare;
   PreviewVideoOptions options;
   options.audio = o.audio;
   options.size = o.size;
   options.threads = worker_threads();
   if (!o.compare.empty()) {
-    compare = read_motion(o.compare);
+    compare = show_motion(read_motion(o.compare), head->id()).motion;
     options.compare = &*compare;
     options.label = std::filesystem::path(o.motion).stem().string();
     options.compare_label = std::filesystem::path(o.compare).stem().string();

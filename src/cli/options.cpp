@@ -65,7 +65,7 @@ CLI::Option* add_index_option(CLI::App* app, std::string* value) {
 }
 
 CLI::Option* add_head_option(CLI::App* app, std::string* value) {
-  return app->add_option("--head", *value, "Head model: t2s-head-v1 (built in) or flame:PATH.npz")
+  return app->add_option("--head", *value, "Head model: ict-facekit (the scanned head shown by default), t2s-head-v1 (the head the model measures with) or flame:PATH.npz")
       ->envname("THINK2SING_HEAD");
 }
 

@@ -10,8 +10,8 @@
 #include "motion-head-check.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
+#include "think2sing/head/arkit-weights.h"
 #include "think2sing/head/builtin-head.h"
-#include "think2sing/motion/arkit-range.h"
 #include "think2sing/motion/rotation.h"
 
 namespace t2s {
@@ -77,36 +77,17 @@ void write_livelink_csv(const std::filesystem::path& out, const MotionSequence& 
   }
   check_motion_for_head(motion, head);
   const auto& columns = livelink_columns();
-  const auto& names = head.expression_names();
-  // Column -> expression coefficient of the motion (ARKit camelCase = Live Link name with a
-  // lower-case first letter), or -1.
-  std::array<int, kLiveLinkBlendShapes> source;
-  source.fill(-1);
-  for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
-    std::string arkit(columns[c]);
-    arkit[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(arkit[0])));
-    for (std::size_t k = 0; k < motion.num_expressions; ++k) {
-      if (names[k] == arkit) source[c] = static_cast<int>(k);
-    }
-  }
-  constexpr std::size_t kJawOpen = 17, kHeadYaw = 52;
-  const bool jaw_from_pose = source[kJawOpen] < 0;
+  const ArkitWeights weights = arkit_weights(motion, head);  // in ARKit's range, as head.glb animates them
+  constexpr std::size_t kHeadYaw = 52;
 
   std::string text = "Timecode,BlendShapeCount";
   for (auto c : columns) fmt::format_to(std::back_inserter(text), ",{}", c);
   text += '\n';
-  const std::size_t e = motion.num_expressions;
-  std::vector<float> weights = motion.expression;  // in ARKit's range, as head.glb animates them
-  fold_to_arkit_range(weights.data(), motion.frames(), e, names);
   std::array<double, kLiveLinkColumns> row;
   for (std::size_t t = 0; t < motion.frames(); ++t) {
     row.fill(0.0);
-    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
-      if (source[c] >= 0) row[c] = weights[t * e + static_cast<std::size_t>(source[c])];
-    }
+    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) row[c] = weights.weight(t, c);
     const HeadPose pose = HeadModel::frame_pose(motion, t, {});
-    if (jaw_from_pose) row[kJawOpen] = pose.jaw[0] / kLiveLinkJawOpenRadians;
-    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) row[c] = std::clamp(row[c], 0.0, 1.0);
     const auto head_angles = yaw_pitch_roll(multiply(rodrigues(pose.global), rodrigues(pose.neck)));
     std::copy(head_angles.begin(), head_angles.end(), row.begin() + kHeadYaw);
     // Eye yaw/pitch/roll stay 0: motions carry no gaze.

@@ -8,6 +8,7 @@
 #include "think2sing/core/parallel.h"
 #include "think2sing/head/builtin-head.h"
 #include "think2sing/head/flame-loader.h"
+#include "think2sing/head/ict-head.h"
 
 namespace t2s {
 namespace {
@@ -115,10 +116,13 @@ std::shared_ptr<const HeadModel> load_head_model(const std::string& spec) {
   std::shared_ptr<const HeadModel> head;
   if (spec == kBuiltinHeadId) {
     head = make_builtin_head();
+  } else if (spec == kIctHeadId) {
+    head = make_ict_head();
   } else if (spec.rfind("flame:", 0) == 0 && spec.size() > 6) {
     head = load_flame_model(spec.substr(6));
   } else {
-    throw UserError("unknown head model '" + spec + "': use " + std::string(kBuiltinHeadId) + " or flame:PATH.npz");
+    throw UserError("unknown head model '" + spec + "': use " + std::string(kIctHeadId) + ", " +
+                    std::string(kBuiltinHeadId) + " or flame:PATH.npz");
   }
   cache.emplace(spec, head);
   return head;

@@ -1,24 +1,12 @@
 #include "think2sing/model/model-bundle.h"
 
-#include <unistd.h>
-
-#include <cstdlib>
-
+#include "think2sing/core/data-path.h"
 #include "think2sing/core/error.h"
 
 namespace t2s {
 namespace fs = std::filesystem;
 
-std::vector<fs::path> model_search_path() {
-  std::vector<fs::path> dirs;
-  if (const char* env = std::getenv("THINK2SING_MODELS"); env && *env) dirs.emplace_back(env);
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) dirs.push_back(fs::path(std::string(exe, static_cast<std::size_t>(n))).parent_path().parent_path() /
-                            "share" / "think2sing" / "models");
-  dirs.push_back(fs::path(THINK2SING_SOURCE_DIR) / "models");
-  return dirs;
-}
+std::vector<fs::path> model_search_path() { return data_search_path("THINK2SING_MODELS", "models", "models"); }
 
 namespace {
 ModelBundle with_siblings(fs::path model) {

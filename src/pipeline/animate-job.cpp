@@ -12,6 +12,7 @@
 #include "think2sing/eval/seam.h"
 #include "think2sing/export/gltf-export.h"
 #include "think2sing/export/livelink-csv.h"
+#include "think2sing/head/display-head.h"
 #include "think2sing/head/head-model.h"
 #include "think2sing/pipeline/song-inputs.h"
 #include "think2sing/model/model-bundle.h"
@@ -65,6 +66,8 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   const ModelBundle bundle = resolve_model(r.model);
   const Generator generator = Generator::load(bundle.model, r.device);
   const auto head = load_head_model(generator.head_model());
+  // The head shown (head.glb, the preview): loaded now, so that a missing head file fails first.
+  shown_head(head, r.head);
   std::vector<MotionSubtitle> edited;
   if (!r.subtitles.empty()) edited = load_motion_subtitles(r.subtitles);
   std::unique_ptr<AgraIndex> index;
@@ -134,7 +137,8 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
 
   // 4. exports
   clock.start("export");
-  write_glb(r.output_dir / "head.glb", motion, *head);
+  const ShownMotion shown = show_motion(motion, r.head);
+  write_glb(r.output_dir / "head.glb", shown.motion, *shown.head);
   wrote(r.output_dir / "head.glb");
   if (!head->expression_names().empty()) {
     write_livelink_csv(r.output_dir / "livelink.csv", motion, *head);
@@ -148,7 +152,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
     PreviewVideoOptions video;
     video.audio = r.audio;
     video.subtitles = subtitles;
-    render_preview_video(r.output_dir / "preview.mp4", motion, *head, video, clock.start("video"));
+    render_preview_video(r.output_dir / "preview.mp4", shown.motion, *shown.head, video, clock.start("video"));
     wrote(r.output_dir / "preview.mp4");
   }
   clock.stop();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "think2sing/core/error.h"
+#include "think2sing/head/arkit-weights.h"
 #include "think2sing/render/rasterizer.h"
 
 namespace t2s {
@@ -24,30 +25,38 @@ Camera gallery_camera(GalleryView view) {
 }
 
 std::vector<GalleryPose> gallery_poses(const HeadModel& head) {
+  const auto& names = head.expression_names();
+  const bool jaw_blendshape = std::find(names.begin(), names.end(), "jawOpen") != names.end();
   std::vector<GalleryPose> all;
-  auto add = [&](std::string name, std::vector<std::pair<std::string, float>> w, HeadPose pose = {}) {
+  // A pose with the jaw open by `open` (ARKit jawOpen units): the head's jawOpen blendshape, or
+  // its jaw joint at open * kJawOpenRadians.
+  auto add = [&](std::string name, std::vector<std::pair<std::string, float>> w, float open = 0.0f, HeadPose pose = {}) {
+    if (open > 0.0f && jaw_blendshape) w.emplace_back("jawOpen", open);
+    if (open > 0.0f && !jaw_blendshape) pose.jaw = {open * kJawOpenRadians, 0.0f, 0.0f};
     all.push_back({std::move(name), std::move(w), pose});
   };
   add("neutral", {});
+  add("a", {{"mouthLowerDownLeft", 0.3f}, {"mouthLowerDownRight", 0.3f}, {"mouthUpperUpLeft", 0.15f},
+            {"mouthUpperUpRight", 0.15f}}, 0.75f);
+  add("u", {{"mouthPucker", 0.8f}, {"mouthFunnel", 0.6f}}, 0.15f);
+  add("m", {{"mouthClose", 0.1f}, {"mouthPressLeft", 0.5f}, {"mouthPressRight", 0.5f}, {"mouthRollLower", 0.2f}});
   add("smile", {{"mouthSmileLeft", 1.0f}, {"mouthSmileRight", 1.0f}, {"cheekSquintLeft", 0.6f}, {"cheekSquintRight", 0.6f},
                 {"eyeSquintLeft", 0.3f}, {"eyeSquintRight", 0.3f}});
   add("brows-up", {{"browInnerUp", 1.0f}, {"browOuterUpLeft", 1.0f}, {"browOuterUpRight", 1.0f}, {"eyeWideLeft", 0.6f},
                    {"eyeWideRight", 0.6f}});
   add("blink", {{"eyeBlinkLeft", 1.0f}, {"eyeBlinkRight", 1.0f}});
-  HeadPose jaw;
-  jaw.jaw = {0.35f, 0.0f, 0.0f};
-  add("jaw-open", {}, jaw);
+  add("jaw-open", {}, 1.0f);
   add("frown", {{"mouthFrownLeft", 1.0f}, {"mouthFrownRight", 1.0f}, {"browDownLeft", 1.0f}, {"browDownRight", 1.0f},
                 {"noseSneerLeft", 0.4f}, {"noseSneerRight", 0.4f}});
   add("pucker", {{"mouthPucker", 1.0f}});
+  add("tongue-out", {{"tongueOut", 1.0f}}, 0.45f);
   HeadPose turn;
   turn.neck = {0.08f, 0.5f, 0.06f};
-  add("head-turned", {}, turn);
+  add("head-turned", {}, 0.0f, turn);
   std::vector<GalleryPose> usable;
   for (auto& p : all) {
     bool ok = true;
     for (const auto& [name, w] : p.weights) {
-      const auto& names = head.expression_names();
       ok = ok && std::find(names.begin(), names.end(), name) != names.end();
     }
     if (ok) usable.push_back(std::move(p));

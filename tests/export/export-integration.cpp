@@ -104,7 +104,7 @@ TEST_F(ExportCli, GlbPassesGltfValidatorAndPlaysInThreeJs) {
   const std::string missing = missing_tools();
   ASSERT_TRUE(missing.empty()) << missing;
   const auto glb = dir_ / "motion.glb";
-  ASSERT_TRUE(export_glb_and_obj(dir_ / "motion.npz", "", glb));
+  ASSERT_TRUE(export_glb_and_obj(dir_ / "motion.npz", " --head t2s-head-v1", glb));
   const auto report = validate(glb);
   ASSERT_FALSE(report.empty());
   RecordProperty("validator", report["validatorVersion"].get<std::string>() + ": " + std::to_string(report["numErrors"].get<int>()) +
@@ -149,6 +149,52 @@ TEST_F(ExportCli, GlbPassesGltfValidatorAndPlaysInThreeJs) {
   }
   // Between keyframes (t = 0.5 s = frame 15 exactly) too.
   EXPECT_NEAR(three["samples"][2]["morph"]["mouthSmileLeft"].get<double>(), motion_.expression[15 * e + smile], 1e-4);
+}
+
+// By default the glb shows the motion on the ICT head: its 52 ARKit targets by name, the morph
+// weights three.js plays are livelink.csv's columns (jawOpen from the jaw pose included), and the
+// skinned vertices (the neck's rotation) are the head's own evaluation, as the OBJ sequence writes it.
+TEST_F(ExportCli, IctHeadGlbCarriesTheArkitTargetsAndLiveLinksWeights) {
+  const std::string missing = missing_tools();
+  ASSERT_TRUE(missing.empty()) << missing;
+  const auto glb = dir_ / "ict.glb";
+  ASSERT_TRUE(export_glb_and_obj(dir_ / "motion.npz", "", glb));
+  ASSERT_FALSE(validate(glb).empty());
+  auto r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format livelink -o " + q(dir_ / "take.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const test::Glb parsed = test::parse_glb(test::read_file(glb));
+  const auto& names = parsed.json.at("meshes")[0].at("extras").at("targetNames");
+  ASSERT_EQ(names.size(), kArkitChannels);
+  for (std::string_view channel : arkit_channel_names()) {
+    EXPECT_NE(std::find(names.begin(), names.end(), std::string(channel)), names.end()) << channel;
+  }
+
+  const std::size_t peak = 50, other = 77;
+  const std::string times = std::to_string(peak / 30.0) + "," + std::to_string(other / 30.0);
+  const auto out = dir_ / "three.json";
+  r = node("three-check.mjs", q(glb) + " " + times + " " + q(out) + " " + q(dir_ / "three.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto three = nlohmann::json::parse(test::read_file(out));
+  EXPECT_EQ(three["morphTargets"], kArkitChannels);
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream csv(test::read_file(dir_ / "take.csv"));
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::size_t t = s == 0 ? peak : other;
+    const auto& sample = three["samples"][s];
+    for (std::size_t c = 0; c < kArkitChannels; ++c) {
+      const std::string name(arkit_channel_names()[c]);
+      EXPECT_NEAR(sample["morph"][name].get<double>(), std::stod(rows[t + 1][c + 2]), 1e-4) << name << " at frame " << t;
+    }
+    EXPECT_GT(sample["morph"]["jawOpen"].get<double>(), 0.05) << "the jaw pose opens the ICT head's jawOpen";
+    const double err = max_distance(sample["vertices"].get<std::vector<double>>(), obj_vertices(dir_ / "obj" / obj_frame_name(t)));
+    EXPECT_LT(err, 1e-5) << "frame " << t << ": three.js vertices differ by " << err * 1e3 << " mm";
+  }
 }
 
 TEST_F(ExportCli, FlameHeadGlbValidatesAndSkinsWithMovingJoints) {

@@ -10,6 +10,7 @@
 
 #include "../export/glb-reader.h"
 #include "test-support.h"
+#include "think2sing/head/arkit-weights.h"
 #include "think2sing/motion/motion-file.h"
 #include "think2sing/subtitles/motion-subtitle.h"
 
@@ -125,18 +126,21 @@ TEST(Animate, HeadGlbPlaysInThreeJs) {
   }
 }
 
-// One range rule for every export (motion/arkit-range.h): head.glb's morph weights, livelink.csv's
-// blendshape columns and motion.npz agree frame by frame, all in ARKit's [0, 1].
+// One range rule for every export (motion/arkit-range.h) and one ARKit reading of the motion
+// (head/arkit-weights.h): head.glb (the ICT head's 52 targets) plays livelink.csv's column of the
+// same name on every frame, jawOpen from the jaw pose included, and motion.npz's coefficient where
+// the motion has that channel; all in ARKit's [0, 1].
 TEST(Animate, GlbCsvAndNpzCarryTheSameWeights) {
   const MotionSequence m = read_motion(demo_run() / "motion.npz");
   const test::Glb glb = test::parse_glb(test::read_file(demo_run() / "head.glb"));
   const auto& names = glb.json.at("meshes")[0].at("extras").at("targetNames");
-  ASSERT_EQ(names.size(), m.num_expressions);
+  ASSERT_EQ(names.size(), kArkitChannels);
   std::vector<double> weights;
   for (const auto& ch : glb.json.at("animations")[0].at("channels"))
     if (ch.at("target").at("path") == "weights")
       weights = test::glb_accessor(glb, glb.json["animations"][0]["samplers"][ch.at("sampler").get<int>()].at("output").get<int>());
-  ASSERT_EQ(weights.size(), m.frames() * m.num_expressions);
+  const std::size_t n = names.size();
+  ASSERT_EQ(weights.size(), m.frames() * n);
   std::istringstream csv(test::read_file(demo_run() / "livelink.csv"));
   std::string line;
   std::getline(csv, line);
@@ -145,29 +149,31 @@ TEST(Animate, GlbCsvAndNpzCarryTheSameWeights) {
     std::istringstream h(line);
     for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
   }
-  std::size_t t = 0, negative_before = 0;
+  std::size_t t = 0, negative_before = 0, open_frames = 0;
   for (; std::getline(csv, line) && t < m.frames(); ++t) {
     std::vector<std::string> cells;
     std::istringstream r(line);
     for (std::string cell; std::getline(r, cell, ',');) cells.push_back(cell);
     ASSERT_EQ(cells.size(), header.size());
-    for (std::size_t c = 2; c < 2 + 52; ++c) {
-      std::string arkit = header[c];
-      arkit[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(arkit[0])));
-      const auto it = std::find(m.expression_names.begin(), m.expression_names.end(), arkit);
-      if (it == m.expression_names.end()) continue;
-      const std::size_t k = static_cast<std::size_t>(it - m.expression_names.begin());
-      ASSERT_EQ(names[k], arkit);
-      const double npz = m.expression[t * m.num_expressions + k], in_glb = weights[t * m.num_expressions + k];
-      negative_before += npz < 0.0;
-      EXPECT_NEAR(in_glb, npz, 1e-6) << arkit << " frame " << t;
-      EXPECT_NEAR(std::stod(cells[c]), in_glb, 1e-6) << arkit << " frame " << t;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::string name = names[k].get<std::string>();
+      const auto column = std::find_if(header.begin(), header.end(), [&](const std::string& h) { return arkit_key(h) == arkit_key(name); });
+      ASSERT_NE(column, header.end()) << name;
+      const double in_glb = weights[t * n + k];
+      EXPECT_NEAR(std::stod(cells[static_cast<std::size_t>(column - header.begin())]), in_glb, 1e-3) << name << " frame " << t;
       EXPECT_GE(in_glb, 0.0);
       EXPECT_LE(in_glb, 1.0);
+      if (name == "jawOpen") open_frames += in_glb > 0.2;
+      const int own = m.expression_index(name);
+      if (own < 0) continue;
+      const double npz = m.expression[t * m.num_expressions + static_cast<std::size_t>(own)];
+      negative_before += npz < 0.0;
+      EXPECT_NEAR(in_glb, npz, 1e-6) << name << " frame " << t;
     }
   }
   EXPECT_EQ(t, m.frames());
   EXPECT_EQ(negative_before, 0u);
+  EXPECT_GT(open_frames, m.frames() / 20) << "the sung jaw opens the ICT head's jawOpen";
 }
 
 std::vector<float> channel(const MotionSequence& m, const std::string& name) {

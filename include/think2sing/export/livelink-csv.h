@@ -4,14 +4,15 @@
 //   Timecode,BlendShapeCount,EyeBlinkLeft,...,TongueOut,HeadYaw,...,RightEyeRoll
 //   00:00:00:00.000,61,0.000000,...
 // 52 ARKit blendshapes in the app's column order and capitalisation, then head and eye angles in
-// radians. Mapping from the built-in head (docs/FORMATS.md): a blendshape of the same ARKit name
-// (clamped to 0..1); JawOpen from the jaw's x rotation (kLiveLinkJawOpenRadians = 1); head yaw,
-// pitch, roll from R(global) * R(neck); eyes 0 (motions carry no gaze); shapes the head lacks 0.
+// radians. The blendshapes are head/arkit-weights.h's reading of the motion (a coefficient of the
+// same ARKit name, JawOpen from the jaw's x rotation, clamped to 0..1; shapes the head lacks 0);
+// head yaw, pitch, roll from R(global) * R(neck); eyes 0 (motions carry no gaze). docs/FORMATS.md.
 #include <array>
 #include <filesystem>
 #include <string>
 #include <string_view>
 
+#include "think2sing/head/arkit-weights.h"
 #include "think2sing/head/head-model.h"
 #include "think2sing/motion/motion-file.h"
 
@@ -20,8 +21,8 @@ namespace t2s {
 inline constexpr std::size_t kLiveLinkBlendShapes = 52;
 inline constexpr std::size_t kLiveLinkColumns = 61;  // BlendShapeCount: 52 shapes + 9 angles
 
-// Jaw rotation about x (radians) written as JawOpen = 1 (the gallery's "jaw open" pose, 20 deg).
-inline constexpr float kLiveLinkJawOpenRadians = 0.35f;
+// Jaw rotation about x (radians) written as JawOpen = 1: head/arkit-weights.h's kJawOpenRadians.
+inline constexpr float kLiveLinkJawOpenRadians = kJawOpenRadians;
 
 // The 61 value columns in the app's order (52 blendshapes, then HeadYaw ... RightEyeRoll).
 const std::array<std::string_view, kLiveLinkColumns>& livelink_columns();

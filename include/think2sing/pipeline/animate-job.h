@@ -37,6 +37,7 @@ struct AnimateRequest {
   GenerateOptions generate;
   std::string device = "auto";       // Generator::load's device: auto, cpu, cuda[:N]
   bool video = true;
+  std::string head;                  // the head head.glb and the preview show; empty = the ICT head (head/display-head.h)
   std::filesystem::path output_dir;
 };
 

@@ -17,8 +17,10 @@ struct GalleryPose {
   HeadPose pose;
 };
 
-// The poses shown: neutral, smile, brows up, blink, jaw open, frown, pucker, head turned. Poses
-// that need named expressions are left out for a head without expression names (FLAME).
+// The poses shown: neutral, the vowels /a/ and /u/ and the closed /m/, smile, brows up, blink, jaw
+// open, frown, pucker, tongue out, head turned. The jaw opens by the head's jawOpen blendshape
+// (the ICT head) or its jaw joint (t2s-head-v1, FLAME). Poses that need named expressions the head
+// lacks are left out (FLAME has none; t2s-head-v1 no tongue).
 std::vector<GalleryPose> gallery_poses(const HeadModel& head);
 
 enum class GalleryView { kFront, kThreeQuarter, kProfile };

@@ -1,0 +1,79 @@
+// The ICT head as the renderer shows it: teeth and tongue show when the jaw opens, in their colours.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "think2sing/head/ict-head.h"
+#include "think2sing/render/head-gallery.h"
+
+namespace t2s {
+namespace {
+
+GalleryPose pose(const std::string& name, std::vector<std::pair<std::string, float>> weights) {
+  return GalleryPose{name, std::move(weights), HeadPose{}};
+}
+
+// Colours marking one part pure green and everything else grey: which pixels show that part.
+std::vector<float> marker_colors(HeadPart part) {
+  const auto& parts = ict_head_parts();
+  std::vector<float> c(parts.size() * 3, 0.4f);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i] == part) c[i * 3] = 0.0f, c[i * 3 + 1] = 1.0f, c[i * 3 + 2] = 0.0f;
+  }
+  return c;
+}
+
+std::vector<std::pair<int, int>> marked_pixels(const RgbImage& img) {
+  std::vector<std::pair<int, int>> out;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      if (p[1] > 120 && p[1] > 2 * p[0] && p[1] > 2 * p[2]) out.emplace_back(x, y);
+    }
+  }
+  return out;
+}
+
+TEST(IctHeadRender, TeethAndTongueShowWhenTheJawOpensAndLookTheirPart) {
+  const auto head = make_ict_head();
+  const GalleryPose rest = pose("rest", {});
+  const GalleryPose open = pose("a", {{"jawOpen", 0.75f}, {"mouthUpperUpLeft", 0.15f}, {"mouthUpperUpRight", 0.15f}});
+  constexpr int kSize = 512;
+  const RgbImage shaded = render_head(*head, head->vertex_colors(), open, GalleryView::kFront, kSize);
+
+  const auto teeth_rest = marked_pixels(render_head(*head, marker_colors(HeadPart::kTeeth), rest, GalleryView::kFront, kSize));
+  const auto teeth_open = marked_pixels(render_head(*head, marker_colors(HeadPart::kTeeth), open, GalleryView::kFront, kSize));
+  const auto tongue_open = marked_pixels(render_head(*head, marker_colors(HeadPart::kGumsTongue), open, GalleryView::kFront, kSize));
+  // At rest the scan's lips part by a hair: a line of teeth at most; open, the upper and the lower
+  // teeth show, far apart.
+  auto rows = [](const std::vector<std::pair<int, int>>& px) {
+    int lo = 1 << 30, hi = -1;
+    for (const auto& xy : px) lo = std::min(lo, xy.second), hi = std::max(hi, xy.second);
+    return hi < 0 ? 0 : hi - lo + 1;
+  };
+  EXPECT_LE(rows(teeth_rest), 3) << "the lips at rest hide the teeth";
+  EXPECT_GT(teeth_open.size(), 40u) << "teeth show inside the open mouth";
+  EXPECT_GE(rows(teeth_open), 20) << "upper and lower teeth";
+  EXPECT_GT(tongue_open.size(), 400u) << "the tongue shows inside the open mouth";
+
+  // Where the teeth show, the head's own colours make them teeth-coloured: nearly grey (darker the
+  // deeper in the mouth), the front ones light; the tongue beside them is red.
+  int grey = 0, lightest = 0;
+  for (const auto& [x, y] : teeth_open) {
+    const std::uint8_t* p = shaded.at(x, y);
+    const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+    grey += hi - lo < 0.2 * hi;
+    lightest = std::max(lightest, lo);
+  }
+  EXPECT_GT(grey, static_cast<int>(teeth_open.size()) * 3 / 4) << grey << " of " << teeth_open.size();
+  EXPECT_GT(lightest, 170);
+  int red = 0;
+  for (const auto& [x, y] : tongue_open) {
+    const std::uint8_t* p = shaded.at(x, y);
+    red += p[0] > p[1] + 25 && p[0] > p[2] + 25;
+  }
+  EXPECT_GT(red, static_cast<int>(tongue_open.size()) * 9 / 10);
+}
+
+}  // namespace
+}  // namespace t2s
