@@ -30,6 +30,7 @@ struct AnimateOptions {
   bool no_video = false;
   bool free_jaw = false;
   std::string head;
+  std::string avatar;
   std::string output;
 };
 
@@ -56,6 +57,7 @@ void run_animate_command(const AnimateOptions& o) {
   r.device = o.device;
   r.video = !o.no_video;
   r.head = o.head;
+  r.avatar = o.avatar;
   r.output_dir = o.output;
   std::unique_ptr<ProgressBar> bar;  // one bar per stage
   const AnimateResult result = run_animate(r, [&](const std::string& stage) {
@@ -93,6 +95,9 @@ void add_animate_command(CLI::App& root, CommandRegistry& registry) {
   add_device_option(cmd, &o->device);
   cmd->add_flag("--no-video", o->no_video, "Skip preview.mp4");
   add_head_option(cmd, &o->head);  // the head head.glb and preview.mp4 show; empty: the ICT head
+  cmd->add_option("--avatar", o->avatar,
+                  "Your own avatar (glTF 2.0 binary or VRM) with ARKit-named morph targets, driven into avatar.glb")
+      ->check(CLI::ExistingFile);
   add_output_option(cmd, &o->output, "directory");
   registry.add(cmd, [o] { run_animate_command(*o); });
 }

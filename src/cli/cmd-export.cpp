@@ -6,6 +6,7 @@
 #include "progress-bar.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/export/avatar.h"
 #include "think2sing/export/gltf-export.h"
 #include "think2sing/export/livelink-csv.h"
 #include "think2sing/export/obj-sequence.h"
@@ -21,6 +22,7 @@ struct ExportOptions {
   std::string motion;
   std::string format = "glb";
   std::string head;
+  std::string avatar;
   std::string output;
 };
 
@@ -76,6 +78,15 @@ void run_export(const ExportOptions& o) {
              motion.num_expressions);
     return;
   }
+  if (!o.avatar.empty()) {
+    if (o.format != "glb") throw UserError("--avatar drives a glTF avatar: it needs --format glb, not " + o.format);
+    const auto start = std::chrono::steady_clock::now();
+    const AvatarReport report = write_driven_avatar(o.avatar, o.output, motion, *motion_head(motion));
+    log_info("{}", avatar_summary(report, o.avatar));
+    log_info("wrote {} ({} frames at {} fps, {:.2f} s)", o.output, motion.frames(), motion.fps,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return;
+  }
   const ShownMotion target = export_target(o, motion);
   const auto& head = target.head;
   motion = target.motion;
@@ -108,6 +119,10 @@ void add_export_command(CLI::App& root, CommandRegistry& registry) {
       ->check(CLI::IsMember({"glb", "livelink", "npz", "obj-seq"}))
       ->capture_default_str();
   add_head_option(cmd, &o->head);  // empty: glb and obj-seq on the ICT head, livelink on the head the motion names
+  cmd->add_option("--avatar", o->avatar,
+                  "Your own avatar (glTF 2.0 binary or VRM) with ARKit-named morph targets: written to -o untouched "
+                  "but for an animation of those targets and its head bone")
+      ->check(CLI::ExistingFile);
   add_output_option(cmd, &o->output, "file (or directory for obj-seq)");
   registry.add(cmd, [o] { run_export(*o); });
 }

@@ -12,6 +12,7 @@
 #include "think2sing/eval/seam.h"
 #include "think2sing/export/gltf-export.h"
 #include "think2sing/export/livelink-csv.h"
+#include "think2sing/export/avatar.h"
 #include "think2sing/head/display-head.h"
 #include "think2sing/head/head-model.h"
 #include "think2sing/pipeline/song-inputs.h"
@@ -68,6 +69,7 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   const auto head = load_head_model(generator.head_model());
   // The head shown (head.glb, the preview): loaded now, so that a missing head file fails first.
   shown_head(head, r.head);
+  if (!r.avatar.empty()) inspect_avatar(r.avatar);  // a bad avatar fails before the long stages
   std::vector<MotionSubtitle> edited;
   if (!r.subtitles.empty()) edited = load_motion_subtitles(r.subtitles);
   std::unique_ptr<AgraIndex> index;
@@ -140,6 +142,14 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   const ShownMotion shown = show_motion(motion, r.head);
   write_glb(r.output_dir / "head.glb", shown.motion, *shown.head);
   wrote(r.output_dir / "head.glb");
+  nlohmann::json avatar_info = nullptr;
+  if (!r.avatar.empty()) {
+    const AvatarReport report = write_driven_avatar(r.avatar, r.output_dir / "avatar.glb", motion, *head);
+    log_info("{}", avatar_summary(report, r.avatar));
+    wrote(r.output_dir / "avatar.glb");
+    avatar_info = {{"file", r.avatar.string()}, {"channels", report.found_names()}, {"missing", report.missing_names()},
+                   {"head_node", report.head_node}};
+  }
   if (!head->expression_names().empty()) {
     write_livelink_csv(r.output_dir / "livelink.csv", motion, *head);
     wrote(r.output_dir / "livelink.csv");
@@ -180,6 +190,8 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
                  {"trained_steps", generator.trained_steps()}, {"variant", variant_name(generator.config().variant)},
                  {"head_model", generator.head_model()}, {"window_frames", generator.window()}}},
       {"subtitles", subtitles_info},
+      {"shown_head", shown.head->id()},
+      {"avatar", avatar_info},
       {"generate", {{"seed", r.generate.seed}, {"guidance", r.generate.guidance}, {"region_guidance", region_guidance},
                     {"steps", r.generate.steps}, {"jaw_follows_voice", r.generate.jaw_follows_voice},
                     {"jaw_live_voice", jaw_live},

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "export-fixtures.h"
+#include "avatar-fixtures.h"
 #include "glb-reader.h"
 #include "test-support.h"
 #include "think2sing/export/livelink-csv.h"
@@ -194,6 +195,104 @@ TEST_F(ExportCli, IctHeadGlbCarriesTheArkitTargetsAndLiveLinksWeights) {
     EXPECT_GT(sample["morph"]["jawOpen"].get<double>(), 0.05) << "the jaw pose opens the ICT head's jawOpen";
     const double err = max_distance(sample["vertices"].get<std::vector<double>>(), obj_vertices(dir_ / "obj" / obj_frame_name(t)));
     EXPECT_LT(err, 1e-5) << "frame " << t << ": three.js vertices differ by " << err * 1e3 << " mm";
+  }
+}
+
+// --avatar on the three kinds of avatar file creators bring (avatar-fixtures.h): the output
+// validates; every accessor, bufferView, mesh, material, texture, image and node of the input is
+// there unchanged and its binary chunk is a byte-for-byte prefix; the animated weight of each
+// target is livelink.csv's column of its channel on every frame; channels the avatar lacks are
+// reported by name and get no target; the head bone turns by the motion's head rotation.
+TEST_F(ExportCli, AvatarsAreDrivenUntouchedButForAnAnimation) {
+  const std::string missing = missing_tools();
+  ASSERT_TRUE(missing.empty()) << missing;
+  auto r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format livelink -o " + q(dir_ / "take.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream csv(test::read_file(dir_ / "take.csv"));
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  const auto kit = [] {  // the ICT kit's own 51 (it has no tongueOut)
+    std::vector<std::string> c;
+    for (std::string_view n : arkit_channel_names()) if (n != "tongueOut") c.emplace_back(n);
+    return c;
+  }();
+  const std::vector<std::string> perfect_sync = {"jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthSmileLeft",
+                                                 "mouthSmileRight", "eyeBlinkLeft", "eyeBlinkRight", "browInnerUp",
+                                                 "browDownLeft", "browDownRight", "mouthLowerDownLeft", "mouthLowerDownRight"};
+  struct Case {
+    test::AvatarKind kind;
+    std::vector<std::string> channels;
+    const char* file;
+  };
+  for (const Case& c : {Case{test::AvatarKind::kGlb, kit, "kit.glb"}, Case{test::AvatarKind::kVrm1, perfect_sync, "sync1.vrm"},
+                        Case{test::AvatarKind::kVrm0, perfect_sync, "sync0.vrm"}}) {
+    SCOPED_TRACE(c.file);
+    const std::string in_bytes = test::make_avatar(c.kind, c.channels);
+    const auto in_path = dir_ / c.file, out_path = dir_ / (std::string("driven-") + c.file);
+    test::write_file(in_path, in_bytes);
+    r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format glb --avatar " + q(in_path) + " -o " + q(out_path));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(std::to_string(c.channels.size()) + " of 52 ARKit channels"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("tongueOut"), std::string::npos) << "the missing channels are named: " << r.output;
+    EXPECT_NE(r.output.find("head turned by bone 'Head'"), std::string::npos) << r.output;
+
+    const auto v = node("validate.mjs", q(out_path));
+    ASSERT_EQ(v.exit_code, 0) << v.output;
+    const auto report = nlohmann::json::parse(v.output.substr(v.output.find('{')));
+    EXPECT_EQ(report["numErrors"], 0) << report["messages"].dump(1);
+
+    const test::Glb in = test::parse_glb(in_bytes), out = test::parse_glb(test::read_file(out_path));
+    ASSERT_GE(out.bin.size(), in.bin.size());
+    EXPECT_EQ(out.bin.substr(0, in.bin.size()), in.bin) << "the input's binary chunk is kept byte for byte";
+    for (const char* key : {"meshes", "materials", "textures", "images", "samplers", "nodes", "scenes", "extensions"}) {
+      EXPECT_EQ(out.json.value(key, nlohmann::json()), in.json.value(key, nlohmann::json())) << key;
+    }
+    for (const char* key : {"accessors", "bufferViews"}) {
+      ASSERT_GE(out.json[key].size(), in.json[key].size());
+      for (std::size_t i = 0; i < in.json[key].size(); ++i) EXPECT_EQ(out.json[key][i], in.json[key][i]) << key << " " << i;
+    }
+    const auto& anim = out.json["animations"].back();
+    EXPECT_EQ(anim["name"], "think2sing");
+    std::vector<double> weights, rotation;
+    for (const auto& ch : anim["channels"]) {
+      const auto values = test::glb_accessor(out, anim["samplers"][ch["sampler"].get<int>()]["output"].get<int>());
+      if (ch["target"]["path"] == "weights") {
+        EXPECT_EQ(ch["target"]["node"], 4);
+        weights = values;
+      } else if (ch["target"]["path"] == "rotation") {
+        EXPECT_EQ(ch["target"]["node"], 3);
+        rotation = values;
+      }
+    }
+    const std::size_t n = c.channels.size(), frames = motion_.frames();
+    ASSERT_EQ(weights.size(), frames * n) << "one weight per existing target: none invented";
+    for (std::size_t t = 0; t < frames; ++t) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t column = *arkit_channel(c.channels[k]) + 2;
+        ASSERT_NEAR(weights[t * n + k], std::stod(rows[t + 1][column]), 1e-3) << c.channels[k] << " frame " << t;
+      }
+    }
+    // The head's world rotation is the motion's head rotation applied to its rest pose (Neck and
+    // Head turn about z at rest, under an Armature/Hips pair that cancels): W_t = D_t * W_rest.
+    ASSERT_EQ(rotation.size(), frames * 4);
+    const Eigen::Quaterniond neck_rest(0.995, 0.0, 0.0, 0.0998), head_rest(0.995, 0.0, 0.0, -0.0998);
+    const Eigen::Quaterniond world_rest = (neck_rest * head_rest).normalized();
+    for (std::size_t t : {std::size_t{10}, std::size_t{37}, frames - 1}) {
+      const Eigen::Quaterniond local(rotation[t * 4 + 3], rotation[t * 4], rotation[t * 4 + 1], rotation[t * 4 + 2]);
+      const Eigen::Quaterniond world = neck_rest.normalized() * local;
+      auto aa = [](const float* a) {
+        const Eigen::Vector3d x(a[0], a[1], a[2]);
+        return x.norm() < 1e-12 ? Eigen::Quaterniond::Identity() : Eigen::Quaterniond(Eigen::AngleAxisd(x.norm(), x / x.norm()));
+      };
+      Eigen::Quaterniond d = aa(&motion_.global_pose[t * 3]) * aa(&motion_.neck_pose[t * 3]);
+      if (c.kind == test::AvatarKind::kVrm0) d = Eigen::Quaterniond(d.w(), -d.x(), d.y(), -d.z());  // VRM 0.x faces -z
+      EXPECT_LT(world.angularDistance(d * world_rest), 1e-4) << "frame " << t;
+    }
   }
 }
 

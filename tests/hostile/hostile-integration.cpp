@@ -6,6 +6,10 @@
 // manifest: docs/RELIABILITY.md lists it with the outcomes.
 #include <gtest/gtest.h>
 
+// Eigen first (glb-reader.h): httplib.h's macros break its templates.
+#include "../export/avatar-fixtures.h"
+#include "../export/glb-reader.h"
+
 #include <httplib.h>
 #include <zlib.h>
 
@@ -582,6 +586,75 @@ std::vector<Case> cases() {
   // Fewer coefficients than the head has: a valid glb with morph targets for those E (the rest stay neutral).
   motion("export-npz-wrong-width-for-head", [] { auto a = motion_arrays(); a["expression"] = npy_float32({30, 7}, std::vector<float>(210)); a.erase("expression_names"); return npz_bytes(a); }, 0, "", kExport);
   motion("export-npz-zero-frames", [] { return npz_bytes(motion_arrays(0)); }, 0, "", kExport);
+
+  // ---- avatars (export --avatar): not glTF, lying chunk lengths, references out of range, morph
+  // targets of the wrong length, data outside the file, nothing ARKit-named; nothing written
+  const std::string avatar_args = "export {d}/in.npz --format glb --avatar {d}/avatar.glb -o {o}/driven.glb";
+  auto avatar = [&](std::string id, std::function<Bytes()> bytes, std::string error) {
+    c.push_back(Case{id, [bytes](const fs::path& d) { base_song(d); write(d / "in.npz", npz_bytes(motion_arrays())); write(d / "avatar.glb", bytes()); },
+                     avatar_args, 2, std::move(error), {}, "", 120.0, ""});
+  };
+  static const Bytes kAvatar = test::make_avatar(test::AvatarKind::kGlb, {"jawOpen", "mouthSmileLeft", "eyeBlinkLeft"});
+  // The avatar with its JSON edited (the binary chunk kept).
+  auto edited_avatar = [](std::function<void(nlohmann::json&)> edit) {
+    test::Glb g = test::parse_glb(kAvatar);
+    edit(g.json);
+    std::string text = g.json.dump();
+    text.resize((text.size() + 3) / 4 * 4, ' ');
+    Bytes out(12, '\0');
+    auto put = [&](std::uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
+    put(static_cast<std::uint32_t>(text.size()));
+    put(0x4E4F534A);
+    out += text;
+    put(static_cast<std::uint32_t>(g.bin.size()));
+    put(0x004E4942);
+    out += g.bin;
+    const std::uint32_t header[3] = {0x46546C67, 2, static_cast<std::uint32_t>(out.size())};
+    std::memcpy(out.data(), header, 12);
+    return out;
+  };
+  auto patched = [](std::size_t at, std::uint32_t value) {
+    Bytes b = kAvatar;
+    std::memcpy(&b[at], &value, 4);
+    return b;
+  };
+  avatar("avatar-empty", [] { return Bytes(); }, "no 'glTF' magic");
+  avatar("avatar-text", [] { return Bytes("my avatar, honest\n"); }, "no 'glTF' magic");
+  avatar("avatar-gltf-json-not-binary", [] { return Bytes(R"({"asset": {"version": "2.0"}, "meshes": []})"); }, "no 'glTF' magic");
+  avatar("avatar-truncated", [] { return kAvatar.substr(0, kAvatar.size() / 2); }, "header claims");
+  avatar("avatar-claims-2gb", [patched] { return patched(8, 2147483648u); }, "header claims 2147483648 bytes");
+  avatar("avatar-json-chunk-overlong", [patched] { return patched(12, 0x7ffffff0u); }, "JSON chunk claims");
+  avatar("avatar-bin-chunk-overlong", [] {
+    Bytes b = kAvatar;
+    std::uint32_t json_len;
+    std::memcpy(&json_len, &b[12], 4);
+    const std::uint32_t claim = 0x40000000u;
+    std::memcpy(&b[20 + json_len], &claim, 4);
+    return b;
+  }, "BIN chunk claims");
+  avatar("avatar-json-not-an-object", [edited_avatar] { return edited_avatar([](nlohmann::json& j) { j = nlohmann::json::array({1, 2, 3}); }); }, "not an object");
+  avatar("avatar-accessor-past-its-buffer", [edited_avatar] {
+    return edited_avatar([](nlohmann::json& j) { j["bufferViews"][0]["byteLength"] = 1u << 30; });
+  }, "past its buffer");
+  avatar("avatar-mesh-names-missing-accessor", [edited_avatar] {
+    return edited_avatar([](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 9999; });
+  }, "accessors 9999 does not exist");
+  avatar("avatar-morph-target-wrong-length", [edited_avatar] {
+    return edited_avatar([](nlohmann::json& j) {
+      const int acc = j["meshes"][0]["primitives"][0]["targets"][0]["POSITION"];
+      j["accessors"][acc]["count"] = j["accessors"][acc]["count"].get<int>() - 7;
+      j["accessors"][acc]["sparse"]["count"] = 1;
+    });
+  }, "morph target 0");
+  avatar("avatar-external-buffer", [edited_avatar] { return edited_avatar([](nlohmann::json& j) { j["buffers"][0]["uri"] = "avatar.bin"; }); }, "buffer");
+  avatar("avatar-no-arkit-names", [edited_avatar] {
+    return edited_avatar([](nlohmann::json& j) { j["meshes"][0]["extras"]["targetNames"] = {"Key 1", "Key 2", "smile"}; });
+  }, "no morph target named after an ARKit blendshape");
+  avatar("avatar-vrm-bone-names-no-node", [edited_avatar] {
+    return edited_avatar([](nlohmann::json& j) {
+      j["extensions"] = {{"VRMC_vrm", {{"specVersion", "1.0"}, {"humanoid", {{"humanBones", {{"head", {{"node", 999}}}}}}}}}};
+    });
+  }, "nodes 999 does not exist");
 
   // ---- checkpoints (animate --model; train --resume is below)
   auto ckpt = [&](std::string id, std::function<void(const fs::path&)> make, std::string error) {

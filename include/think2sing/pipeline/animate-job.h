@@ -38,6 +38,7 @@ struct AnimateRequest {
   std::string device = "auto";       // Generator::load's device: auto, cpu, cuda[:N]
   bool video = true;
   std::string head;                  // the head head.glb and the preview show; empty = the ICT head (head/display-head.h)
+  std::filesystem::path avatar;      // optional: the user's glTF/VRM avatar, driven into avatar.glb (export/avatar.h)
   std::filesystem::path output_dir;
 };
 
