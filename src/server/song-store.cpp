@@ -93,6 +93,7 @@ struct SongStore::Song {
   std::string audio;   // file name in dir
   std::string lyrics;  // file name in dir, empty when none
   std::string vocals;  // the vocal stem's file name in dir, empty when none
+  std::string avatar;  // the avatar's file name in dir, empty when none
   std::string mime;    // of the audio, from its bytes
   std::shared_ptr<EventStream> events = std::make_shared<EventStream>();
   mutable std::mutex mutex;  // guards runs
@@ -139,12 +140,18 @@ bool SongStore::add_song(const std::string& id, const SongUpload& upload, bool v
     fs::rename(*upload.vocals, *dir / song->vocals, ec);
     if (ec) throw UserError(fmt::format("cannot store the vocal stem in '{}': {}", dir->string(), ec.message()));
   }
+  if (upload.avatar) {
+    song->avatar = "avatar.glb";
+    fs::rename(*upload.avatar, *dir / song->avatar, ec);
+    if (ec) throw UserError(fmt::format("cannot store the avatar in '{}': {}", dir->string(), ec.message()));
+  }
   if (upload.lyrics) {
     song->lyrics = "lyrics." + upload.lyrics_extension;
     write_file_atomic(*dir / song->lyrics, *upload.lyrics);
   }
   write_file_atomic(*dir / "song.json",
-                    json{{"name", song->name}, {"audio", song->audio}, {"lyrics", song->lyrics}, {"vocals", song->vocals}}.dump(2) + "\n");
+                    json{{"name", song->name}, {"audio", song->audio}, {"lyrics", song->lyrics}, {"vocals", song->vocals},
+                         {"avatar", song->avatar}}.dump(2) + "\n");
   {
     std::lock_guard lock(mutex_);
     songs_[id] = song;
@@ -233,6 +240,7 @@ void SongStore::execute(const std::shared_ptr<Song>& song, int number) {
     request.audio = song->dir / song->audio;
     if (!song->lyrics.empty()) request.lyrics = song->dir / song->lyrics;
     if (!song->vocals.empty()) request.vocals = song->dir / song->vocals;
+    if (!song->avatar.empty()) request.avatar = song->dir / song->avatar;
     if (fs::exists(dir / "edited.srt")) {
       request.subtitles = dir / "edited.srt";
       // the regions the user changed against the run they edited get more guidance
@@ -307,7 +315,7 @@ std::optional<json> SongStore::song_json(const std::string& id) const {
     std::lock_guard lock(song->mutex);
     for (const auto& r : song->runs) runs.push_back(r.to_json());
   }
-  return json{{"id", song->id}, {"name", song->name}, {"audio", song->audio}, {"lyrics", !song->lyrics.empty()}, {"vocals", !song->vocals.empty()}, {"runs", runs}};
+  return json{{"id", song->id}, {"name", song->name}, {"audio", song->audio}, {"lyrics", !song->lyrics.empty()}, {"vocals", !song->vocals.empty()}, {"avatar", !song->avatar.empty()}, {"runs", runs}};
 }
 
 json SongStore::songs_json() const {
@@ -372,8 +380,10 @@ void SongStore::load_existing() {
       song->audio = meta.at("audio").get<std::string>();
       song->lyrics = meta.value("lyrics", "");
       song->vocals = meta.value("vocals", "");
+      song->avatar = meta.value("avatar", "");
       if (!resolve_inside(song->dir, song->audio) || (!song->lyrics.empty() && !resolve_inside(song->dir, song->lyrics)) ||
-          (!song->vocals.empty() && !resolve_inside(song->dir, song->vocals)))
+          (!song->vocals.empty() && !resolve_inside(song->dir, song->vocals)) ||
+          (!song->avatar.empty() && !resolve_inside(song->dir, song->avatar)))
         continue;
       const auto container = sniff_audio(file_head(song->dir / song->audio));
       if (!container) continue;

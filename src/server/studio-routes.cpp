@@ -71,8 +71,9 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
                   const httplib::ContentReader& reader);
 
 // POST /api/songs: multipart form with `audio` (required), `vocals` (the song's isolated vocal stem:
-// the analysis listens to it, playback and video stay the mix), `lyrics` and `video` ("0" = no
-// preview.mp4), streamed to the song folder as it arrives.
+// the analysis listens to it, playback and video stay the mix), `avatar` (the user's glTF/VRM
+// avatar, driven into each run's avatar.glb), `lyrics` and `video` ("0" = no preview.mp4),
+// streamed to the song folder as it arrives.
 void upload_song(const RouteContext& ctx, const httplib::Request& req, httplib::Response& res,
                  const httplib::ContentReader& reader) {
   if (!req.is_multipart_form_data()) {
@@ -93,7 +94,7 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
                   const httplib::ContentReader& reader) {
   SongStore& store = *ctx.store;
   const fs::path dir = *store.workspace().song_dir(id);
-  // The two audio fields stream to files: the song, and optionally its isolated vocal stem.
+  // The file fields stream to files: the song, and optionally its isolated vocal stem and an avatar.
   struct AudioField {
     fs::path part;
     std::ofstream out;
@@ -101,9 +102,10 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
     std::size_t bytes = 0;
     bool present = false;
   };
-  AudioField song_audio, vocals;
+  AudioField song_audio, vocals, avatar;
   song_audio.part = dir / ".audio.upload";
   vocals.part = dir / ".vocals.upload";
+  avatar.part = dir / ".avatar.upload";
   std::string field, lyrics_name, lyrics, video = "1";
   bool has_lyrics = false;
   std::string too_large;
@@ -111,7 +113,7 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
   const bool read = reader(
       [&](const httplib::MultipartFormData& f) {
         field = f.name;
-        streaming = field == "audio" ? &song_audio : field == "vocals" ? &vocals : nullptr;
+        streaming = field == "audio" ? &song_audio : field == "vocals" ? &vocals : field == "avatar" ? &avatar : nullptr;
         if (streaming && streaming->present) {
           streaming = nullptr;  // a second file of a field is ignored, never appended to the first
           field.clear();
@@ -132,7 +134,8 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
         if (streaming) {
           streaming->bytes += n;
           if (streaming->bytes > ctx.max_upload_bytes) {
-            too_large = fmt::format("the {} is larger than the limit of {} MB (--max-upload-mb)", field == "audio" ? "audio" : "vocal stem",
+            too_large = fmt::format("the {} is larger than the limit of {} MB (--max-upload-mb)",
+                                    field == "audio" ? "audio" : field == "vocals" ? "vocal stem" : "avatar",
                                     ctx.max_upload_bytes >> 20);
             return false;
           }
@@ -151,6 +154,7 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
       });
   song_audio.out.close();
   vocals.out.close();
+  avatar.out.close();
   auto refuse = [&](int status, const std::string& message) {
     store.discard_song(id);
     send_error(res, status, message);
@@ -173,6 +177,13 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
     std::error_code ec;
     fs::remove(vocals.part, ec);  // an empty file field: no stem
   }
+  if (avatar.present && avatar.bytes > 0) {
+    if (avatar.head.rfind("glTF", 0) != 0) return refuse(415, "the avatar '" + avatar.name + "' is not a glTF binary (.glb or .vrm)");
+    upload.avatar = avatar.part;
+  } else if (avatar.present) {
+    std::error_code ec;
+    fs::remove(avatar.part, ec);
+  }
   if (has_lyrics && !trim(lyrics).empty()) {
     if (auto problem = lyrics_problem(lyrics)) return refuse(415, "the lyrics '" + lyrics_name + "' are " + *problem);
     upload.lyrics = lyrics;
@@ -180,8 +191,8 @@ void receive_song(const RouteContext& ctx, const std::string& id, const httplib:
   }
   if (!store.add_song(id, upload, trim(video) != "0"))
     return send_error(res, 503, "the job queue is full; try again when a job has finished");
-  log_info("song {}: '{}' ({} bytes{}{})", id, song_audio.name, song_audio.bytes, upload.lyrics ? ", with lyrics" : "",
-           upload.vocals ? ", with a vocal stem" : "");
+  log_info("song {}: '{}' ({} bytes{}{}{})", id, song_audio.name, song_audio.bytes, upload.lyrics ? ", with lyrics" : "",
+           upload.vocals ? ", with a vocal stem" : "", upload.avatar ? ", with an avatar" : "");
   send_json(res, 202, {{"id", id}, {"run", 1}});
 }
 

@@ -15,9 +15,10 @@ namespace {
 constexpr std::size_t kSongIdLength = 16;
 
 // Run outputs (animate-job.h) and the regenerate input.
-constexpr std::array<std::string_view, 9> kRunFiles = {"analysis.json", "subtitles.srt", "motion.npz",
-                                                       "head.glb",      "livelink.csv",  "preview.mp4",
-                                                       "run.json",      "edited.srt",    "job.json"};
+constexpr std::array<std::string_view, 10> kRunFiles = {"analysis.json", "subtitles.srt", "motion.npz",
+                                                        "head.glb",      "avatar.glb",    "livelink.csv",
+                                                        "preview.mp4",   "run.json",      "edited.srt",
+                                                        "job.json"};
 
 bool is_under(const fs::path& root, const fs::path& p) {
   auto r = root.begin();

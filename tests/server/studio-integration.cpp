@@ -8,6 +8,8 @@
 // not skip) with the command to run when one is missing.
 #include <gtest/gtest.h>
 
+#include "../export/avatar-fixtures.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -78,9 +80,13 @@ TEST(Studio, UploadPlayEditRegenerateInTheBrowser) {
   ServeProcess serve(work / "workspace", work / "serve.log");
   const std::string url = serve.url(120s);
   ASSERT_FALSE(url.empty()) << test::read_file(work / "serve.log");
+  // The user's avatar: the ICT scan packed as a creator's glb (tests/export/avatar-fixtures.h).
+  std::vector<std::string> channels;
+  for (std::string_view c : arkit_channel_names()) if (c != "tongueOut") channels.emplace_back(c);
+  test::write_file(work / "avatar.glb", test::make_avatar(test::AvatarKind::kGlb, channels));
   const auto r = test::run_command("node " + q(kSource / "tests" / "server" / "js" / "studio-e2e.mjs") + " " + url + " " +
                                    q(kSource / "data" / "demo" / "daisy.flac") + " " + q(kSource / "data" / "demo" / "daisy.txt") +
-                                   " " + q(work / "shots"));
+                                   " " + q(work / "shots") + " " + q(work / "avatar.glb"));
   EXPECT_EQ(r.exit_code, 0) << r.output << "\n--- serve.log ---\n" << test::read_file(work / "serve.log");
   ASSERT_TRUE(fs::exists(work / "shots" / "result.json")) << r.output;
   const auto result = nlohmann::json::parse(test::read_file(work / "shots" / "result.json"));
@@ -89,7 +95,8 @@ TEST(Studio, UploadPlayEditRegenerateInTheBrowser) {
     RecordProperty("mouth_smile_after", std::to_string(result["mouth_smile_after"].get<double>()));
   }
   for (const char* shot : {"01-open.png", "02-failed-job.png", "03-animated.png", "04-played.png", "05-selected.png",
-                           "06-invalid-edit.png", "07-retimed.png", "08-added.png", "09-edited.png", "10-regenerated.png"})
+                           "06-invalid-edit.png", "07-retimed.png", "08-added.png", "09-edited.png", "10-regenerated.png",
+                           "11-avatar.png"})
     EXPECT_TRUE(fs::exists(work / "shots" / shot)) << shot;
 }
 

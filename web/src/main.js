@@ -64,6 +64,7 @@ async function upload(e) {
   form.append('audio', $('audio-file').files[0]);
   if ($('lyrics-file').files[0]) form.append('lyrics', $('lyrics-file').files[0]);
   if ($('vocals-file').files[0]) form.append('vocals', $('vocals-file').files[0]);
+  if ($('avatar-file').files[0]) form.append('avatar', $('avatar-file').files[0]);
   form.append('video', $('video').checked ? '1' : '0');
   $('animate').disabled = true;
   message('uploading…');
@@ -160,8 +161,8 @@ async function showRun(run, compare = state.compare) {
   renderIssues();
   renderDownloads();
   await Promise.all([
-    viewer.show('main', run, paths.file(id, run, 'head.glb')),
-    viewer.show('compare', state.compare, state.compare ? paths.file(id, state.compare, 'head.glb') : null),
+    viewer.show('main', run, paths.file(id, run, shownFile(run))),
+    viewer.show('compare', state.compare, state.compare ? paths.file(id, state.compare, shownFile(state.compare)) : null),
   ]);
 }
 
@@ -170,7 +171,7 @@ function renderDownloads() {
   box.innerHTML = '';
   const run = state.song?.runs.find((r) => r.run === state.run);
   if (!run) return;
-  const names = { 'motion.npz': 'npz', 'head.glb': 'glb', 'livelink.csv': 'Live Link CSV', 'subtitles.srt': 'SRT', 'preview.mp4': 'MP4' };
+  const names = { 'motion.npz': 'npz', 'head.glb': 'glb', 'avatar.glb': 'avatar glb', 'livelink.csv': 'Live Link CSV', 'subtitles.srt': 'SRT', 'preview.mp4': 'MP4' };
   for (const [file, label] of Object.entries(names)) {
     if (!run.files.includes(file)) continue;
     const a = document.createElement('a');
@@ -303,7 +304,7 @@ $('run').addEventListener('change', (e) => showRun(Number(e.target.value)));
 $('compare').addEventListener('change', (e) => {
   state.compare = e.target.value ? Number(e.target.value) : null;
   const id = state.song.id;
-  viewer.show('compare', state.compare, state.compare ? paths.file(id, state.compare, 'head.glb') : null);
+  viewer.show('compare', state.compare, state.compare ? paths.file(id, state.compare, shownFile(state.compare)) : null);
 });
 $('play').addEventListener('click', () => (audio.paused ? audio.play() : audio.pause()));
 $('seek').addEventListener('input', (e) => seek(Number(e.target.value)));
@@ -334,9 +335,16 @@ $('revert').addEventListener('click', () => {
 });
 $('regenerate').addEventListener('click', regenerate);
 
+// The file the 3D view shows for a run: the user's avatar driven (avatar.glb) when the song has
+// one, else the built-in head (head.glb).
+function shownFile(run) {
+  const r = state.song?.runs.find((x) => x.run === run);
+  return r && r.files.includes('avatar.glb') ? 'avatar.glb' : 'head.glb';
+}
+
 async function heads(run) {
   run = run ?? state.run;
-  return viewer.head(run, paths.file(state.song.id, run, 'head.glb'));
+  return viewer.head(run, paths.file(state.song.id, run, shownFile(run)));
 }
 
 window.t2s = {

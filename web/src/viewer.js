@@ -1,16 +1,17 @@
-// The 3D view: the head.glb of a run (GLTFLoader), its one animation driven by the <audio>
+// The 3D view: the head.glb (or avatar.glb) of a run (GLTFLoader), its one animation driven by the <audio>
 // element's clock (AnimationMixer.setTime every frame), an orbit camera, and optionally a second
 // run beside it for before/after comparison.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
-// One loaded head.glb: its scene, mixer and a way to read a morph weight at any time without
-// moving the mixer (the track's interpolant).
+// One loaded head.glb (or a user's avatar.glb): its scene, mixer and a way to read a morph weight
+// at any time without moving the mixer (the track's interpolant). An avatar keeps its own
+// animations; ours is the one named "think2sing" (export/avatar.h).
 class LoadedHead {
   constructor(gltf) {
     this.scene = gltf.scene;
-    this.clip = gltf.animations[0] || null;
+    this.clip = gltf.animations.find((a) => a.name === 'think2sing') || gltf.animations[0] || null;
     this.mixer = new THREE.AnimationMixer(this.scene);
     if (this.clip) this.mixer.clipAction(this.clip).play();
     this.box = new THREE.Box3().setFromObject(this.scene);
@@ -65,7 +66,7 @@ export class HeadViewer {
     this.camera = new THREE.PerspectiveCamera(24, 1, 0.01, 20);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.enableDamping = true;
-    this.cache = new Map();   // run -> Promise<LoadedHead>
+    this.cache = new Map();   // url -> Promise<LoadedHead> (a url names its song, run and file)
     this.slots = { main: null, compare: null };  // {run, head}
     this.time = 0;
     new ResizeObserver(() => this.resize()).observe(canvas);
@@ -81,25 +82,25 @@ export class HeadViewer {
     this.camera.updateProjectionMatrix();
   }
 
-  // The head of `run` (loaded once per run; `url` is fetched the first time).
+  // The head at `url` (loaded once; run numbers repeat across songs, urls do not).
   head(run, url) {
-    if (!this.cache.has(run)) {
-      this.cache.set(run, new GLTFLoader().loadAsync(url).then((gltf) => new LoadedHead(gltf)));
-      this.cache.get(run).catch(() => this.cache.delete(run));
+    if (!this.cache.has(url)) {
+      this.cache.set(url, new GLTFLoader().loadAsync(url).then((gltf) => new LoadedHead(gltf)));
+      this.cache.get(url).catch(() => this.cache.delete(url));
     }
-    return this.cache.get(run);
+    return this.cache.get(url);
   }
 
   // Shows `run` in `slot` ("main" or "compare"; run null = empty).
   async show(slot, run, url) {
     const old = this.slots[slot];
-    if (old && old.run === run) return;
+    if (old && old.run === run && old.url === url) return;
     if (old) this.scene.remove(old.head.scene);
     this.slots[slot] = null;
     if (run != null) {
       const head = await this.head(run, url);
       if (this.slots[slot]) this.scene.remove(this.slots[slot].head.scene);
-      this.slots[slot] = { run, head };
+      this.slots[slot] = { run, url, head };
       this.scene.add(head.scene);
     }
     this.layout();

@@ -43,6 +43,7 @@ struct SongUpload {
   std::string lyrics_extension = "txt";  // lrc, srt, txt
   std::optional<std::filesystem::path> vocals;  // the isolated vocal stem, a file in the song folder
   AudioContainer vocals_container = AudioContainer::kWav;
+  std::optional<std::filesystem::path> avatar;  // the user's glTF/VRM avatar, a file in the song folder
 };
 
 class SongStore {

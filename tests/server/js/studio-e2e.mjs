@@ -4,7 +4,9 @@
 // to retime, add and delete a block; then edit one mouth block to `smile strongly`, regenerate and
 // check through the page (window.t2s, see web/src/main.js) that the mouthSmile morph weight
 // inside the edited interval rose by at least 0.3 (issue 18).
-//   node studio-e2e.mjs URL SONG LYRICS OUTDIR
+// Then a second song with the user's avatar (AVATAR, a .glb): the view shows avatar.glb driven,
+// its jawOpen on screen the animation's at the audio's time.
+//   node studio-e2e.mjs URL SONG LYRICS OUTDIR AVATAR
 // Writes OUTDIR/NN-step.png screenshots and OUTDIR/result.json; exit 0 = every check passed.
 import { createRequire } from 'node:module';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
@@ -16,9 +18,9 @@ const here = dirname(fileURLToPath(import.meta.url));
 const require = createRequire(join(here, '..', '..', 'export', 'js', 'package.json'));
 const { chromium } = require('playwright-core');
 
-const [url, song, lyrics, out] = process.argv.slice(2);
-if (!url || !song || !lyrics || !out) {
-  console.error('usage: node studio-e2e.mjs URL SONG LYRICS OUTDIR');
+const [url, song, lyrics, out, avatar] = process.argv.slice(2);
+if (!url || !song || !lyrics || !out || !avatar) {
+  console.error('usage: node studio-e2e.mjs URL SONG LYRICS OUTDIR AVATAR');
   process.exit(2);
 }
 const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
@@ -115,7 +117,7 @@ try {
   });
   check(pick, 'run 1 has a mouth block of at least 1 s that is not a strong smile yet');
   result.block = pick;
-  const rect = await tab.evaluate((i) => window.t2s.blockRect(i), pick.index);
+  let rect = await tab.evaluate((i) => window.t2s.blockRect(i), pick.index);
   await tab.mouse.click(rect.x + rect.width / 2, rect.y + rect.height / 2);
   await tab.waitForFunction((i) => window.t2s.state.selected === i, pick.index, { timeout: 5000 });
   await step('selected');
@@ -130,7 +132,9 @@ try {
   await tab.click('#revert');
   await tab.waitForFunction(() => document.querySelectorAll('#issues li').length === 0, null, { timeout: 10000 });
 
-  // retime by dragging the block's right edge 40 px to the left, then undo
+  // retime by dragging the block's right edge 40 px to the left, then undo (the block's place
+  // again: the issue list that came and went may have moved the timeline)
+  rect = await tab.evaluate((i) => window.t2s.blockRect(i), pick.index);
   await tab.mouse.move(rect.x + rect.width - 1, rect.y + rect.height / 2);
   await tab.mouse.down();
   await tab.mouse.move(rect.x + rect.width - 21, rect.y + rect.height / 2, { steps: 4 });
@@ -193,6 +197,29 @@ try {
   console.log(`studio-e2e: mean mouthSmile over ${pick.start}-${pick.end} s: ${before.toFixed(3)} -> ${after.toFixed(3)}`);
   // issue 18: a smile edit raises the block's mean mouthSmile by at least 0.3
   check(after >= before + 0.3, `mouthSmile rose by at least 0.3 inside the edited interval (${before} -> ${after})`);
+
+  // a second song with the user's avatar: the view shows it driven
+  const first = await tab.evaluate(() => window.t2s.state.song.id);
+  await tab.setInputFiles('#audio-file', song);
+  await tab.setInputFiles('#lyrics-file', lyrics);
+  await tab.setInputFiles('#avatar-file', avatar);
+  await tab.click('#animate');
+  await tab.waitForFunction((id) => window.t2s.state.song.id !== id && window.t2s.state.run === 1 && window.t2s.loaded().main === 1,
+                            first, { timeout: JOB_MS });
+  const avatarDownloads = await tab.$$eval('#downloads a', (as) => as.map((a) => a.textContent));
+  check(avatarDownloads.includes('avatar glb'), `download link avatar glb (have ${avatarDownloads})`);
+  await tab.evaluate(() => { document.querySelector('#audio').currentTime = 2.0; });
+  await tab.waitForTimeout(300);
+  const jaw = await tab.evaluate(async () => {
+    const t = window.t2s.state.time;
+    return { time: t, shown: window.t2s.shownMorph('jawOpen'), expected: await window.t2s.morphWeight('jawOpen', t),
+             smile: window.t2s.shownMorph('mouthSmileLeft') };
+  });
+  result.avatar_jaw = jaw;
+  check(jaw.shown !== null && Math.abs(jaw.shown - jaw.expected) < 1e-4, `the avatar on screen plays its jawOpen (${JSON.stringify(jaw)})`);
+  check(jaw.smile === null, `the avatar is the user's (its targets keep their names, mouthSmile_L): ${JSON.stringify(jaw)}`);
+  await step('avatar');
+
   result.page_errors = errors;
   check(errors.length === 0, `no page errors (${errors})`);
 } catch (e) {
