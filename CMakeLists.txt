@@ -30,6 +30,9 @@ list(REMOVE_ITEM T2S_STAGES ${T2S_EXCLUDE_STAGES})
 t2s_stage_sources(T2S_SOURCES ${T2S_STAGES})
 
 add_library(think2sing_lib STATIC ${T2S_SOURCES})
+# tinygltf's implementation (8,000 lines) only checks an avatar once: unoptimised it compiles in
+# 7 s instead of 13 s, and `make demo` builds it from a fresh clone.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/export/gltf-check.cpp PROPERTIES COMPILE_OPTIONS -O0)
 target_include_directories(think2sing_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(think2sing_lib PUBLIC
   THINK2SING_VERSION="${PROJECT_VERSION}"

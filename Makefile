@@ -41,7 +41,7 @@ model: binary
 # seed corpus after replaying tests/fuzz/regressions/. See docs/RELIABILITY.md.
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 30
-FUZZ_TARGETS ?= lrc srt npy npz analysis-json llm checkpoint
+FUZZ_TARGETS ?= lrc srt npy npz analysis-json llm checkpoint avatar
 fuzz: setup
 	cmake -S tests/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
