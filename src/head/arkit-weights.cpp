@@ -13,20 +13,6 @@ namespace {
 constexpr std::size_t kJawOpenChannel = 17;
 }  // namespace
 
-const std::array<std::string_view, kArkitChannels>& arkit_channel_names() {
-  static const std::array<std::string_view, kArkitChannels> kNames = {
-      "eyeBlinkLeft", "eyeLookDownLeft", "eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft", "eyeSquintLeft",
-      "eyeWideLeft", "eyeBlinkRight", "eyeLookDownRight", "eyeLookInRight", "eyeLookOutRight", "eyeLookUpRight",
-      "eyeSquintRight", "eyeWideRight", "jawForward", "jawRight", "jawLeft", "jawOpen", "mouthClose", "mouthFunnel",
-      "mouthPucker", "mouthRight", "mouthLeft", "mouthSmileLeft", "mouthSmileRight", "mouthFrownLeft",
-      "mouthFrownRight", "mouthDimpleLeft", "mouthDimpleRight", "mouthStretchLeft", "mouthStretchRight",
-      "mouthRollLower", "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper", "mouthPressLeft", "mouthPressRight",
-      "mouthLowerDownLeft", "mouthLowerDownRight", "mouthUpperUpLeft", "mouthUpperUpRight", "browDownLeft",
-      "browDownRight", "browInnerUp", "browOuterUpLeft", "browOuterUpRight", "cheekPuff", "cheekSquintLeft",
-      "cheekSquintRight", "noseSneerLeft", "noseSneerRight", "tongueOut"};
-  return kNames;
-}
-
 std::string arkit_key(std::string_view name) {
   std::string key;
   for (std::size_t i = 0; i < name.size(); ++i) {

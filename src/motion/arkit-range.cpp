@@ -6,7 +6,6 @@
 #include <utility>
 
 #include "think2sing/core/error.h"
-#include "think2sing/export/livelink-csv.h"
 
 namespace t2s {
 namespace {
@@ -23,19 +22,25 @@ constexpr std::array<std::pair<const char*, const char*>, 14> kOpposites = {{
 }};
 
 bool is_arkit_name(const std::string& name) {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
-      std::string n(livelink_columns()[c]);
-      n[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(n[0])));
-      out.push_back(n);
-    }
-    return out;
-  }();
+  const auto& names = arkit_channel_names();
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 }  // namespace
+
+const std::array<std::string_view, kArkitChannels>& arkit_channel_names() {
+  static const std::array<std::string_view, kArkitChannels> kNames = {
+      "eyeBlinkLeft", "eyeLookDownLeft", "eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft", "eyeSquintLeft",
+      "eyeWideLeft", "eyeBlinkRight", "eyeLookDownRight", "eyeLookInRight", "eyeLookOutRight", "eyeLookUpRight",
+      "eyeSquintRight", "eyeWideRight", "jawForward", "jawRight", "jawLeft", "jawOpen", "mouthClose", "mouthFunnel",
+      "mouthPucker", "mouthRight", "mouthLeft", "mouthSmileLeft", "mouthSmileRight", "mouthFrownLeft",
+      "mouthFrownRight", "mouthDimpleLeft", "mouthDimpleRight", "mouthStretchLeft", "mouthStretchRight",
+      "mouthRollLower", "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper", "mouthPressLeft", "mouthPressRight",
+      "mouthLowerDownLeft", "mouthLowerDownRight", "mouthUpperUpLeft", "mouthUpperUpRight", "browDownLeft",
+      "browDownRight", "browInnerUp", "browOuterUpLeft", "browOuterUpRight", "cheekPuff", "cheekSquintLeft",
+      "cheekSquintRight", "noseSneerLeft", "noseSneerRight", "tongueOut"};
+  return kNames;
+}
 
 void fold_to_arkit_range(float* x, std::size_t frames, std::size_t E, const std::vector<std::string>& names) {
   if (names.size() < E) throw InternalError("fold_to_arkit_range: fewer names than expression coefficients");

@@ -18,7 +18,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/t2s-common.cmake)
 set(T2S_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 # The torch-free stages the parsers reach, plus the torch-free checkpoint container.
-set(T2S_FUZZ_STAGES core io lyrics subtitles motion audio head annotate dataset retrieval reasoning)
+set(T2S_FUZZ_STAGES core io lyrics subtitles motion audio head annotate dataset retrieval reasoning export)
 t2s_stage_sources(sources ${T2S_FUZZ_STAGES})
 list(APPEND sources ${T2S_ROOT}/src/model/checkpoint-file.cpp ${T2S_ROOT}/src/model/model-config.cpp)
 add_library(t2s_fuzz_lib STATIC ${sources})

@@ -14,18 +14,14 @@
 #include <vector>
 
 #include "think2sing/head/head-model.h"
+#include "think2sing/motion/arkit-range.h"  // kArkitChannels, arkit_channel_names()
 #include "think2sing/motion/motion-file.h"
 
 namespace t2s {
 
-inline constexpr std::size_t kArkitChannels = 52;
-
 // Jaw rotation about x (radians) read as jawOpen = 1: the gallery's "jaw open" pose, 20 degrees.
 // The articulation layer's jaw units and Live Link's JawOpen use the same constant.
 inline constexpr float kJawOpenRadians = 0.35f;
-
-// ARKit's 52 names in camelCase (eyeBlinkLeft, ..., tongueOut), Live Link Face's column order.
-const std::array<std::string_view, kArkitChannels>& arkit_channel_names();
 
 // The comparison key of a blendshape name ("mouthSmile_L" -> "mouthsmileleft"), and the ARKit
 // channel it names, if any.
