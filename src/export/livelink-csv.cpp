@@ -41,18 +41,24 @@ std::array<float, 9> multiply(const std::array<float, 9>& a, const std::array<fl
 }  // namespace
 
 const std::array<std::string_view, kLiveLinkColumns>& livelink_columns() {
-  // The header of the Live Link Face app's CSV recordings, in its order and spelling.
-  static const std::array<std::string_view, kLiveLinkColumns> kColumns = {
-      "EyeBlinkLeft", "EyeLookDownLeft", "EyeLookInLeft", "EyeLookOutLeft", "EyeLookUpLeft", "EyeSquintLeft",
-      "EyeWideLeft", "EyeBlinkRight", "EyeLookDownRight", "EyeLookInRight", "EyeLookOutRight", "EyeLookUpRight",
-      "EyeSquintRight", "EyeWideRight", "JawForward", "JawRight", "JawLeft", "JawOpen", "MouthClose", "MouthFunnel",
-      "MouthPucker", "MouthRight", "MouthLeft", "MouthSmileLeft", "MouthSmileRight", "MouthFrownLeft",
-      "MouthFrownRight", "MouthDimpleLeft", "MouthDimpleRight", "MouthStretchLeft", "MouthStretchRight",
-      "MouthRollLower", "MouthRollUpper", "MouthShrugLower", "MouthShrugUpper", "MouthPressLeft", "MouthPressRight",
-      "MouthLowerDownLeft", "MouthLowerDownRight", "MouthUpperUpLeft", "MouthUpperUpRight", "BrowDownLeft",
-      "BrowDownRight", "BrowInnerUp", "BrowOuterUpLeft", "BrowOuterUpRight", "CheekPuff", "CheekSquintLeft",
-      "CheekSquintRight", "NoseSneerLeft", "NoseSneerRight", "TongueOut", "HeadYaw", "HeadPitch", "HeadRoll",
-      "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll", "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
+  // The header of the Live Link Face app's CSV recordings: ARKit's 52 names in its order, capitalised
+  // (EyeBlinkLeft, ..., TongueOut), then the head and eye angles.
+  static const std::array<std::string, kLiveLinkColumns> kNames = [] {
+    std::array<std::string, kLiveLinkColumns> names;
+    for (std::size_t c = 0; c < kLiveLinkBlendShapes; ++c) {
+      names[c] = std::string(arkit_channel_names()[c]);
+      names[c][0] = static_cast<char>(std::toupper(static_cast<unsigned char>(names[c][0])));
+    }
+    constexpr const char* kAngles[] = {"HeadYaw",     "HeadPitch",    "HeadRoll",     "LeftEyeYaw", "LeftEyePitch",
+                                       "LeftEyeRoll", "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
+    for (std::size_t k = 0; k < kLiveLinkColumns - kLiveLinkBlendShapes; ++k) names[kLiveLinkBlendShapes + k] = kAngles[k];
+    return names;
+  }();
+  static const std::array<std::string_view, kLiveLinkColumns> kColumns = [] {
+    std::array<std::string_view, kLiveLinkColumns> views;
+    for (std::size_t c = 0; c < kLiveLinkColumns; ++c) views[c] = kNames[c];
+    return views;
+  }();
   return kColumns;
 }
 

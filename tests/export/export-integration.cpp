@@ -38,6 +38,19 @@ std::string missing_tools() {
 
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
+// A CSV file's cells, row by row (no quoting: livelink.csv has none).
+std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream csv(test::read_file(path));
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 // The OBJ frame's vertices [V * 3].
 std::vector<double> obj_vertices(const std::filesystem::path& path) {
   std::vector<double> v;
@@ -177,14 +190,7 @@ TEST_F(ExportCli, IctHeadGlbCarriesTheArkitTargetsAndLiveLinksWeights) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto three = nlohmann::json::parse(test::read_file(out));
   EXPECT_EQ(three["morphTargets"], kArkitChannels);
-  std::vector<std::vector<std::string>> rows;
-  std::stringstream csv(test::read_file(dir_ / "take.csv"));
-  for (std::string line; std::getline(csv, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
+  const auto rows = csv_rows(dir_ / "take.csv");
   for (std::size_t s = 0; s < 2; ++s) {
     const std::size_t t = s == 0 ? peak : other;
     const auto& sample = three["samples"][s];
@@ -208,14 +214,7 @@ TEST_F(ExportCli, AvatarsAreDrivenUntouchedButForAnAnimation) {
   ASSERT_TRUE(missing.empty()) << missing;
   auto r = test::run_think2sing("export " + q(dir_ / "motion.npz") + " --format livelink -o " + q(dir_ / "take.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::vector<std::vector<std::string>> rows;
-  std::stringstream csv(test::read_file(dir_ / "take.csv"));
-  for (std::string line; std::getline(csv, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
+  const auto rows = csv_rows(dir_ / "take.csv");
   const auto kit = [] {  // the ICT kit's own 51 (it has no tongueOut)
     std::vector<std::string> c;
     for (std::string_view n : arkit_channel_names()) if (n != "tongueOut") c.emplace_back(n);
