@@ -58,6 +58,41 @@ std::string encode_wav16k(const std::filesystem::path& audio) {
   return wav + pcm;
 }
 
+namespace {
+
+std::string trimmed(const std::string& text) {
+  const auto b = text.find_first_not_of(" \t\r\n");
+  const auto e = text.find_last_not_of(" \t\r\n");
+  return b == std::string::npos ? "" : text.substr(b, e - b + 1);
+}
+
+// A verbose_json word list ({"word" or "text", "start", "end"} each, seconds) into `out`. A
+// segment's words are whisper's tokens (`tokens`): one that does not start with a space continues
+// the word before it (" Dai", "sy", "," is the word "Daisy,"), which is how the lyrics' own words
+// are split. OpenAI's top-level list holds whole words.
+void add_words(const nlohmann::json& words, const std::string& source, bool tokens, std::vector<LyricWord>* out) {
+  if (!words.is_array()) throw UserError(source + ": a transcription's \"words\" is not a list");
+  for (const auto& w : words) {
+    const char* key = w.is_object() && w.contains("word") ? "word" : "text";
+    if (!w.is_object() || !w.contains(key) || !w[key].is_string() || !w.contains("start") || !w.contains("end") ||
+        !w["start"].is_number() || !w["end"].is_number()) {
+      throw UserError(source + ": a transcription word lacks numeric start/end or its text");
+    }
+    const std::string token = w[key].get<std::string>();
+    if (token.rfind("[_", 0) == 0 || token.rfind("<|", 0) == 0) continue;  // whisper's special tokens
+    const double start = std::max(0.0, w["start"].get<double>()), end = std::max(start, w["end"].get<double>());
+    const bool continues = tokens && !out->empty() && !token.empty() && token.find_first_of(" \t") != 0;
+    if (continues) {
+      out->back().text += trimmed(token);
+      out->back().end = std::max(out->back().end, end);
+    } else if (!trimmed(token).empty()) {
+      out->push_back({start, end, trimmed(token)});
+    }
+  }
+}
+
+}  // namespace
+
 TimedLyrics parse_transcription(const std::string& body, const std::string& source) {
   nlohmann::json j;
   try {
@@ -78,11 +113,22 @@ TimedLyrics parse_transcription(const std::string& body, const std::string& sour
     LyricLine line;
     line.start = std::max(0.0, s["start"].get<double>());
     line.end = std::max(line.start, s["end"].get<double>());
-    std::string text = s["text"].get<std::string>();
-    const auto b = text.find_first_not_of(" \t\r\n");
-    const auto e = text.find_last_not_of(" \t\r\n");
-    line.text = b == std::string::npos ? "" : text.substr(b, e - b + 1);
+    line.text = trimmed(s["text"].get<std::string>());
+    if (s.contains("words")) add_words(s["words"], source, true, &line.words);
     if (!line.text.empty()) lyrics.lines.push_back(std::move(line));
+  }
+  // OpenAI's timestamp_granularities[]=word: one top-level list; each word goes to the segment
+  // holding its middle, for segments that came without their own.
+  if (j.contains("words")) {
+    std::vector<LyricWord> all;
+    add_words(j["words"], source, false, &all);
+    for (LyricLine& line : lyrics.lines) {
+      if (!line.words.empty()) continue;
+      for (const LyricWord& w : all) {
+        const double mid = 0.5 * (w.start + w.end);
+        if (mid >= line.start && mid < std::max(line.end, line.start + 1e-3)) line.words.push_back(w);
+      }
+    }
   }
   std::stable_sort(lyrics.lines.begin(), lyrics.lines.end(),
                    [](const LyricLine& a, const LyricLine& b) { return a.start < b.start; });
@@ -101,6 +147,8 @@ TimedLyrics transcribe_audio(const std::filesystem::path& audio, const AsrConfig
         {"file", encode_wav16k(audio), audio.stem().string() + ".wav", "audio/wav"},
         {"model", config.model, "", ""},
         {"response_format", "verbose_json", "", ""},
+        {"timestamp_granularities[]", "word", "", ""},  // OpenAI's word times (whisper.cpp's come per segment)
+        {"timestamp_granularities[]", "segment", "", ""},
         {"temperature", "0", "", ""},
     };
     if (!config.language.empty()) fields.push_back({"language", config.language, "", ""});

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <chrono>
 #include <thread>
 
+#include "think2sing/audio/analysis.h"
 #include "think2sing/audio/asr-client.h"
 #include "think2sing/core/error.h"
 
@@ -57,6 +59,38 @@ TEST(AsrClient, ParsesVerboseJsonSegmentsInTimeOrder) {
   EXPECT_THROW(parse_transcription("{\"text\":\"no segments\"}", "test"), UserError);
   EXPECT_THROW(parse_transcription("<html>", "test"), UserError);
   EXPECT_THROW(parse_transcription(R"({"segments":[{"start":"0","end":1,"text":"x"}]})", "test"), UserError);
+}
+
+// whisper.cpp's server (verbose_json "mirrors openai's whisper.transcribe()"): words per segment,
+// as tokens — " Dai" + "sy" + "," is one word — with special tokens among them.
+const char* kWhisperCppWords = R"({"text":" Daisy, Daisy give me",
+  "segments":[{"id":0,"start":0.5,"end":3.0,"text":" Daisy, Daisy give me","words":[
+    {"word":"[_BEG_]","start":0.5,"end":0.5,"probability":1.0},
+    {"word":" Dai","start":0.52,"end":0.8,"probability":0.9},{"word":"sy","start":0.8,"end":1.1,"probability":0.9},
+    {"word":",","start":1.1,"end":1.12,"probability":0.9},{"word":" Daisy","start":1.3,"end":1.9,"probability":0.9},
+    {"word":" give","start":2.0,"end":2.4,"probability":0.8},{"word":" me","start":2.45,"end":2.9,"probability":0.8}]}]})";
+
+TEST(AsrClient, WordTimesFromWhisperCppTokensAndFromOpenAisWordList) {
+  const TimedLyrics a = parse_transcription(kWhisperCppWords, "test");
+  ASSERT_EQ(a.lines.size(), 1u);
+  const auto& w = a.lines[0].words;
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_EQ(w[0].text, "Daisy,");
+  EXPECT_DOUBLE_EQ(w[0].start, 0.52);
+  EXPECT_DOUBLE_EQ(w[0].end, 1.12);
+  EXPECT_EQ(w[3].text, "me");
+  EXPECT_DOUBLE_EQ(w[3].start, 2.45);
+
+  const TimedLyrics b = parse_transcription(R"({"segments":[{"start":0.0,"end":2.0,"text":"one two"},
+      {"start":2.0,"end":4.0,"text":"three"}],
+    "words":[{"word":"one","start":0.1,"end":0.6},{"word":"two","start":0.7,"end":1.5},{"word":"three","start":2.2,"end":3.0}]})",
+                                            "test");
+  ASSERT_EQ(b.lines.size(), 2u);
+  ASSERT_EQ(b.lines[0].words.size(), 2u);
+  EXPECT_EQ(b.lines[0].words[1].text, "two");
+  ASSERT_EQ(b.lines[1].words.size(), 1u);
+  EXPECT_DOUBLE_EQ(b.lines[1].words[0].start, 2.2);
+  EXPECT_THROW(parse_transcription(R"({"segments":[{"start":0,"end":1,"text":"x","words":[{"word":"x"}]}]})", "test"), UserError);
 }
 
 TEST(AsrClient, UploadsAnyFormatAs16kMonoWav) {
@@ -121,6 +155,39 @@ TEST(AsrClient, PostsMultipartToTheTranscriptionEndpoint) {
   EXPECT_THROW(transcribe_audio(flac, config), UserError);
   config.url = "ftp://example.org";
   EXPECT_THROW(transcribe_audio(flac, config), UserError);
+}
+
+// The transcription seam end to end (docs/TRANSCRIPTION.md): analyze with --asr-url against a
+// server answering as whisper.cpp's does: the lines are the segments, their words the merged
+// tokens, and the lyrics' phonemes follow those word times (the word-timed path, as an LRC's).
+TEST(AsrClient, WhisperCppWordTimesFeedThePhonemes) {
+  const auto flac = write_tone("daisy.flac", 22050, 1, 3.5);
+  httplib::Server server;
+  server.Post("/v1/audio/transcriptions", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_content(kWhisperCppWords, "application/json");
+  });
+  const int port = server.bind_to_any_port("127.0.0.1");
+  ASSERT_GT(port, 0);
+  std::thread thread([&] { server.listen_after_bind(); });
+  while (!server.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  AnalysisOptions options;
+  options.asr = AsrConfig{};
+  options.asr->url = "http://127.0.0.1:" + std::to_string(port);
+  options.language = "en";
+  const Analysis a = analyze_audio(flac, options);
+  server.stop();
+  thread.join();
+  EXPECT_EQ(a.lyrics_source, "asr");
+  ASSERT_FALSE(a.lines.empty());
+  ASSERT_EQ(a.lines[0].words.size(), 4u);
+  ASSERT_FALSE(a.phonemes.empty());
+  // Each word's first phone starts at the word's time from the server.
+  const double want[4] = {0.52, 1.3, 2.0, 2.45};
+  for (int w = 0; w < 4; ++w) {
+    const auto it = std::find_if(a.phonemes.begin(), a.phonemes.end(), [&](const TimedPhone& p) { return p.line == 0 && p.word == w; });
+    ASSERT_NE(it, a.phonemes.end()) << "word " << w;
+    EXPECT_NEAR(it->start, want[w], 0.02) << "word " << w;
+  }
 }
 #else
 TEST(AsrClient, PostsMultipartToTheTranscriptionEndpoint) {

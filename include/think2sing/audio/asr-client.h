@@ -24,7 +24,12 @@ struct AsrConfig {
 
 inline constexpr std::size_t kMaxTranscriptionBytes = 16u << 20;  // a 3-hour song's verbose_json is ~2 MB
 
-// Transcribes `audio` and returns its segments as timed lines (format kSrt, sorted by start).
+// Transcribes `audio` and returns its segments as timed lines (format kSrt, sorted by start), with
+// their words' times when the server gives them: per segment (`segments[].words`, whisper.cpp's
+// server and openai-whisper; tokens without a leading space continue the word before, special
+// tokens are dropped) or in one top-level `words` list (OpenAI's timestamp_granularities[]=word,
+// which the request asks for). Word times make the lyrics' phonemes follow the words
+// (lyrics/phoneme-timing.h), as an enhanced LRC does.
 // Throws UserError when the URL is not http(s)://, the server cannot be reached, answers with an
 // HTTP error (its message is quoted) or with JSON that has no segments; InputError for the audio.
 TimedLyrics transcribe_audio(const std::filesystem::path& audio, const AsrConfig& config);
