@@ -9,13 +9,14 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <map>
 
+#include "glb-builder.h"
 #include "gltf-check.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
+#include "think2sing/io/text-file.h"
 #include "think2sing/motion/rotation.h"
 
 namespace t2s {
@@ -24,8 +25,6 @@ namespace {
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
-constexpr std::uint32_t kJsonChunk = 0x4E4F534A, kBinChunk = 0x004E4942;
 constexpr std::uint64_t kMaxAvatarBytes = 1ull << 30;  // 1 GiB
 constexpr int kFloat = 5126;
 
@@ -145,35 +144,17 @@ class Avatar {
     if (!j.contains("animations")) j["animations"] = Json::array();
     j["animations"].push_back({{"name", "think2sing"}, {"samplers", samplers}, {"channels", channels}});
 
-    std::string text = j.dump();
-    text.resize((text.size() + 3) / 4 * 4, ' ');
-    std::string file(12, '\0');
-    auto put = [&](std::uint32_t x) { file.append(reinterpret_cast<const char*>(&x), 4); };
-    put(static_cast<std::uint32_t>(text.size()));
-    put(kJsonChunk);
-    file += text;
-    put(static_cast<std::uint32_t>(bin.size()));
-    put(kBinChunk);
-    file += bin;
-    const std::uint32_t header[3] = {kGlbMagic, 2, static_cast<std::uint32_t>(file.size())};
-    std::memcpy(file.data(), header, 12);
-    write_file_atomic(out, file);
+    write_file_atomic(out, glb_container(j.dump(), bin));
   }
 
  private:
   void read() {
-    std::error_code ec;
-    const auto size = fs::file_size(path_, ec);
-    if (ec) fail("cannot read it: " + ec.message());
-    if (size > kMaxAvatarBytes) fail(fmt::format("{} bytes: larger than the {} an avatar may have", size, kMaxAvatarBytes));
-    std::ifstream in(path_, std::ios::binary);
-    std::string b(static_cast<std::size_t>(size), '\0');
-    if (!in.read(b.data(), static_cast<std::streamsize>(size))) fail("cannot read it");
+    const std::string b = read_binary_file(path_, kMaxAvatarBytes);
     if (b.size() < 20 || u32(b, 0) != kGlbMagic) fail("not a glTF binary (.glb or .vrm): no 'glTF' magic");
     if (u32(b, 4) != 2) fail(fmt::format("glTF binary version {}, not 2", u32(b, 4)));
     if (u32(b, 8) != b.size()) fail(fmt::format("its header claims {} bytes but the file has {}", u32(b, 8), b.size()));
     const std::uint64_t json_len = u32(b, 12);
-    if (u32(b, 16) != kJsonChunk) fail("its first chunk is not JSON");
+    if (u32(b, 16) != kGlbJsonChunk) fail("its first chunk is not JSON");
     if (json_len > b.size() - 20) fail(fmt::format("its JSON chunk claims {} bytes; {} are left", json_len, b.size() - 20));
     try {
       glb_.json = Json::parse(b.begin() + 20, b.begin() + 20 + static_cast<std::ptrdiff_t>(json_len));
@@ -185,7 +166,7 @@ class Avatar {
     at = (at + 3) / 4 * 4;
     if (at + 8 <= b.size()) {
       const std::uint64_t bin_len = u32(b, at);
-      if (u32(b, at + 4) != kBinChunk) fail("its second chunk is not BIN");
+      if (u32(b, at + 4) != kGlbBinChunk) fail("its second chunk is not BIN");
       if (bin_len > b.size() - at - 8) fail(fmt::format("its BIN chunk claims {} bytes; {} are left", bin_len, b.size() - at - 8));
       glb_.bin = b.substr(at + 8, static_cast<std::size_t>(bin_len));
     }

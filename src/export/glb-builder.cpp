@@ -8,10 +8,6 @@
 namespace t2s {
 namespace {
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
-constexpr std::uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
-constexpr std::uint32_t kBinChunk = 0x004E4942;   // "BIN\0"
-
 void put_u32(std::string& s, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
 }
@@ -98,23 +94,29 @@ int GlbBuilder::add_integer_accessor(const void* data, std::size_t count, int co
   return static_cast<int>(json_["accessors"].size()) - 1;
 }
 
+std::string glb_container(const std::string& json_text, std::string bin) {
+  std::string text = json_text;
+  while (text.size() % 4 != 0) text.push_back(' ');
+  while (bin.size() % 4 != 0) bin.push_back('\0');
+  const std::size_t total = 12 + 8 + text.size() + 8 + bin.size();
+  std::string out;
+  out.reserve(total);
+  put_u32(out, kGlbMagic);
+  put_u32(out, 2);
+  put_u32(out, static_cast<std::uint32_t>(total));
+  put_u32(out, static_cast<std::uint32_t>(text.size()));
+  put_u32(out, kGlbJsonChunk);
+  out += text;
+  put_u32(out, static_cast<std::uint32_t>(bin.size()));
+  put_u32(out, kGlbBinChunk);
+  out += bin;
+  return out;
+}
+
 std::string GlbBuilder::finish() {
   while (bin_.size() % 4 != 0) bin_.push_back('\0');
   json_["buffers"] = Json::array({{{"byteLength", bin_.size()}}});
-  std::string text = json_.dump();
-  while (text.size() % 4 != 0) text.push_back(' ');
-  std::string out;
-  out.reserve(12 + 8 + text.size() + 8 + bin_.size());
-  put_u32(out, kGlbMagic);
-  put_u32(out, 2);
-  put_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin_.size()));
-  put_u32(out, static_cast<std::uint32_t>(text.size()));
-  put_u32(out, kJsonChunk);
-  out += text;
-  put_u32(out, static_cast<std::uint32_t>(bin_.size()));
-  put_u32(out, kBinChunk);
-  out += bin_;
-  return out;
+  return glb_container(json_.dump(), bin_);
 }
 
 }  // namespace t2s

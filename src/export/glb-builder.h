@@ -48,6 +48,15 @@ class GlbBuilder {
   std::string bin_;
 };
 
+// The GLB container's magic and chunk types.
+inline constexpr std::uint32_t kGlbMagic = 0x46546C67;   // "glTF"
+inline constexpr std::uint32_t kGlbJsonChunk = 0x4E4F534A;  // "JSON"
+inline constexpr std::uint32_t kGlbBinChunk = 0x004E4942;   // "BIN\0"
+
+// The .glb bytes of a document: header, the JSON chunk padded with spaces, the BIN chunk padded
+// with zeros (GlbBuilder::finish, and the avatar written back with its animation).
+std::string glb_container(const std::string& json_text, std::string bin);
+
 // Number of components of an accessor type.
 std::size_t glb_components(const char* type);
 

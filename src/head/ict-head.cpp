@@ -7,13 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <map>
 
 #include "think2sing/core/data-path.h"
 #include "think2sing/core/error.h"
 #include "think2sing/head/arkit-weights.h"
 #include "think2sing/io/json-integer.h"
+#include "think2sing/io/text-file.h"
 
 namespace t2s {
 namespace {
@@ -52,14 +52,8 @@ double smoothstep(double e0, double e1, double x) {
 class Reader {
  public:
   explicit Reader(const std::filesystem::path& path) : path_(path.string()) {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw InputError(path_, "cannot open the head file");
-    const auto size = static_cast<std::uint64_t>(in.tellg());
-    if (size > kMaxFileBytes) fail(fmt::format("{} bytes, more than a head file may have ({})", size, kMaxFileBytes));
-    bytes_.resize(static_cast<std::size_t>(size));
-    in.seekg(0);
-    in.read(bytes_.data(), static_cast<std::streamsize>(size));
-    if (!in) fail("cannot read the head file");
+    bytes_ = read_binary_file(path, kMaxFileBytes);
+    const std::uint64_t size = bytes_.size();
     if (size < 12 || std::memcmp(bytes_.data(), kMagic, 8) != 0) fail("not a think2sing head file (no T2SHEAD1 magic)");
     std::uint32_t n;
     std::memcpy(&n, bytes_.data() + 8, 4);
@@ -116,7 +110,7 @@ class Reader {
 
  private:
   std::string path_;
-  std::vector<char> bytes_;
+  std::string bytes_;
   Json header_;
   std::size_t data_begin_ = 0;
   std::map<std::string, const Json*> index_;

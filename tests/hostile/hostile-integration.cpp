@@ -599,19 +599,7 @@ std::vector<Case> cases() {
   auto edited_avatar = [](std::function<void(nlohmann::json&)> edit) {
     test::Glb g = test::parse_glb(kAvatar);
     edit(g.json);
-    std::string text = g.json.dump();
-    text.resize((text.size() + 3) / 4 * 4, ' ');
-    Bytes out(12, '\0');
-    auto put = [&](std::uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
-    put(static_cast<std::uint32_t>(text.size()));
-    put(0x4E4F534A);
-    out += text;
-    put(static_cast<std::uint32_t>(g.bin.size()));
-    put(0x004E4942);
-    out += g.bin;
-    const std::uint32_t header[3] = {0x46546C67, 2, static_cast<std::uint32_t>(out.size())};
-    std::memcpy(out.data(), header, 12);
-    return out;
+    return glb_container(g.json.dump(), g.bin);
   };
   auto patched = [](std::size_t at, std::uint32_t value) {
     Bytes b = kAvatar;
