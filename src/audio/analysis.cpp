@@ -1,6 +1,7 @@
 #include "think2sing/audio/analysis.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "think2sing/audio/feature-extractor.h"
 #include "think2sing/audio/pitch-tracker.h"
 #include "think2sing/audio/resampler.h"
+#include "think2sing/audio/voice-detector.h"
 #include "think2sing/core/atomic-file.h"
 #include "think2sing/core/error.h"
 #include "think2sing/core/log.h"
@@ -27,6 +29,29 @@ constexpr std::int64_t kProgressSteps = 1000;
 // Phrase bridging for lyric alignment (see VocalActivityConfig for the coarse defaults).
 constexpr double kFineSilentGapS = 0.04;
 constexpr double kFineConsonantGapS = 0.08;
+
+// Aligned lines below this confidence are named in a warning.
+constexpr double kLowConfidence = 0.3;
+
+// The detector `spec` names (voice_detector option), with its file in `used`; nullopt for "none"
+// or when none is installed.
+std::optional<VoiceDetector> load_detector(const std::string& spec, std::string& used) {
+  if (spec == "none") return std::nullopt;
+  std::optional<std::filesystem::path> path = spec.empty() ? find_voice_detector() : std::filesystem::path(spec);
+  if (!path) return std::nullopt;
+  used = path->string();
+  return VoiceDetector::load(*path);
+}
+
+void warn_low_confidence(const std::vector<AnalyzedLine>& lines, const std::filesystem::path& audio) {
+  std::vector<std::string> low;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].confidence < kLowConfidence) low.push_back(std::to_string(i + 1));
+  if (low.empty()) return;
+  log_warn("{} of {} lyric lines of '{}' were placed with low confidence (line{} {}): their times may be wrong; give "
+           "timed lyrics (LRC) or the vocal stem (--vocals) to be sure",
+           low.size(), lines.size(), audio.string(), low.size() > 1 ? "s" : "", fmt::join(low, ", "));
+}
 
 // The end of the vocal activity that starts at or after `start` (untexted-unit rule).
 double activity_end_after(const std::vector<Phrase>& units, double start, double fallback) {
@@ -134,6 +159,8 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
     }
   }
   FeatureExtractor features(options.fps);
+  const std::optional<VoiceDetector> detector = load_detector(options.voice_detector, a.voice_detector);
+  if (detector) features.keep_hop_mel();
   const bool own_beats = options.accompaniment.empty();
   // The band's onsets for the beats, when the features come from the voice alone.
   FeatureExtractor mix_features(options.fps, PitchConfig{}, /*with_pitch=*/false);
@@ -159,6 +186,11 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
   a.duration = features.duration();
   a.hops = features.hops();
   a.frames = features.take_frames();
+  if (detector) {
+    a.voice_probability = detector->probabilities(voice_detector_inputs(a.hops, features.hop_mel()));
+    a.voice_activity = voice_spans(a.voice_probability);
+    a.frames.voice_probability = pool_hop_values(a.voice_probability, a.frames.fps, a.frames.frames());
+  }
   if (own_beats) {
     const std::vector<HopFeature>& band = a.vocals_source == "mix" ? a.hops : mix_features.hops();
     std::vector<float> onset;
@@ -171,7 +203,20 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
   }
   progress(950, kProgressSteps, "lyrics");
 
-  a.phrases = detect_phrases(a.hops);
+  // With a detector and a band, vocal activity counts only inside the detector's voice spans (the
+  // band's pitched instruments pass voicing and energy). Unaccompanied, where the pauses fall
+  // silent, the phrases are the singing and stay as they are: there voicing and energy find the
+  // voice better than the detector does (docs/VOICE.md).
+  const SingingEvidence evidence = singing_evidence(a.hops);
+  const bool accompanied = evidence.accompaniment >= 0.5;
+  const auto voiced = [&](std::vector<Phrase> p) {
+    return detector && accompanied ? intersect_phrases(p, a.voice_activity) : p;
+  };
+  a.phrases = voiced(detect_phrases(a.hops));
+  if (detector && accompanied && a.phrases.empty()) {
+    log_warn("no singing voice found in '{}' (the voice detector heard none): no lines are placed{}", audio.string(),
+             lyrics ? "; if it is sung, give timed lyrics (LRC) or the vocal stem (--vocals)" : "");
+  }
   const std::vector<Phrase> units = merge_phrases(a.phrases, options.untexted_gap_s);
   if (!lyrics && options.asr && !options.asr->url.empty()) {
     lyrics = transcribe_audio(audio, *options.asr);
@@ -188,12 +233,18 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
     VocalActivityConfig fine;
     fine.max_silent_gap_s = kFineSilentGapS;
     fine.max_consonant_gap_s = kFineConsonantGapS;
-    for (const auto& l : align_lyrics(texts, detect_phrases(a.hops, fine), singing_evidence(a.hops))) {
+    SingingEvidence heard = evidence;
+    // The detector's probability as the singing evidence, its square root: on real voices it is
+    // conservative (a sung hop at 0.1 is common), and a line must not lose such a stretch.
+    if (detector)
+      for (std::size_t j = 0; j < heard.level.size(); ++j) heard.level[j] = std::sqrt(a.voice_probability[j]);
+    for (const auto& l : align_lyrics(texts, voiced(detect_phrases(a.hops, fine)), heard)) {
       a.lines.push_back({l.start, l.end, l.text, l.syllables, {}, l.confidence});
     }
     if (a.lines.empty() && !texts.empty()) {
       log_warn("no sung phrases found in '{}': the lyrics could not be aligned", audio.string());
     }
+    warn_low_confidence(a.lines, audio);
   } else {
     for (const auto& u : units) a.lines.push_back({u.start, u.end, "", 0, {}});
   }
@@ -256,6 +307,8 @@ nlohmann::json analysis_json(const Analysis& a) {
   for (double t : a.beats.times) beats.push_back(round_to(t, 3));
   nlohmann::json phrases = nlohmann::json::array();
   for (const auto& p : a.phrases) phrases.push_back({round_to(p.start, 3), round_to(p.end, 3)});
+  nlohmann::json voice_activity = nlohmann::json::array();
+  for (const auto& p : a.voice_activity) voice_activity.push_back({round_to(p.start, 3), round_to(p.end, 3)});
   nlohmann::json phonemes = nlohmann::json::array();
   for (const auto& p : a.phonemes)
     phonemes.push_back({{"start", round_to(p.start, 3)}, {"end", round_to(p.end, 3)}, {"phone", p.phone},
@@ -282,6 +335,8 @@ nlohmann::json analysis_json(const Analysis& a) {
       {"beats", beats},
       {"silence_rate", round_to(a.silence_rate, 4)},
       {"phrases", phrases},
+      {"voice_detector", a.voice_detector.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.voice_detector)},
+      {"voice_activity", a.voice_detector.empty() ? nlohmann::json(nullptr) : voice_activity},
       {"language", a.language.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.language)},
       {"phonemes", phonemes},
       {"unknown_words", a.unknown_words},

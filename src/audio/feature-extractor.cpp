@@ -31,6 +31,7 @@ void FeatureExtractor::run_hop() {
   hop.voicing = static_cast<float>(p.confidence);
   hop.onset_strength = onset_.next(mel_frame_.data());
   hops_.push_back(hop);
+  if (keep_hop_mel_) hop_mel_.insert(hop_mel_.end(), mel_frame_.begin(), mel_frame_.end());
   pooler_.add(hop, mel_frame_.data());
   ++next_hop_;
 }

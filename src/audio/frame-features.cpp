@@ -98,13 +98,32 @@ FrameFeatures FramePooler::finish(double duration) {
   return std::move(out_);
 }
 
+std::vector<float> pool_hop_values(const std::vector<float>& hop_values, double fps, std::size_t frames) {
+  std::vector<double> sum(frames, 0.0);
+  std::vector<std::size_t> count(frames, 0);
+  for (std::size_t j = 0; j < hop_values.size(); ++j) {
+    // the frame FramePooler::add gives hop j
+    const auto k = static_cast<std::size_t>(std::floor(static_cast<double>(j) * kHopSeconds * fps + 0.5 + 1e-9));
+    if (k >= frames) break;
+    sum[k] += hop_values[j];
+    ++count[k];
+  }
+  std::vector<float> out(frames, 0.0f);
+  for (std::size_t k = 0; k < frames; ++k)
+    out[k] = count[k] > 0 ? static_cast<float>(sum[k] / static_cast<double>(count[k])) : k > 0 ? out[k - 1] : 0.0f;
+  return out;
+}
+
 std::string encode_frame_features(const FrameFeatures& f) {
   const auto frames = f.frames();
-  const auto columns = static_cast<std::size_t>(f.mel_bands) + 4;
+  const bool voice = !f.voice_probability.empty();
+  if (voice && f.voice_probability.size() != frames)
+    throw InternalError(fmt::format("{} voice probabilities for {} frames", f.voice_probability.size(), frames));
+  const auto columns = static_cast<std::size_t>(f.mel_bands) + (voice ? 5 : 4);
   std::string out;
   out.reserve(kHeaderBytes + frames * columns * 4);
   out.append(kFrameFeaturesMagic, 4);
-  put<std::uint32_t>(out, kFrameFeaturesVersion);
+  put<std::uint32_t>(out, voice ? kFrameFeaturesVoiceVersion : kFrameFeaturesVersion);
   put<std::uint32_t>(out, kHeaderBytes);
   put<float>(out, static_cast<float>(f.fps));
   put<std::uint32_t>(out, static_cast<std::uint32_t>(frames));
@@ -117,6 +136,7 @@ std::string encode_frame_features(const FrameFeatures& f) {
     put<float>(out, f.voicing[k]);
     put<float>(out, f.loudness_dbfs[k]);
     put<float>(out, f.onset_strength[k]);
+    if (voice) put<float>(out, f.voice_probability[k]);
   }
   return out;
 }
@@ -126,10 +146,11 @@ FrameFeatures decode_frame_features(const std::string& bytes, const std::string&
     throw InputError(source, "not a think2sing frame-feature file (no T2SF header)");
   }
   const auto version = get<std::uint32_t>(bytes, 4);
-  if (version != kFrameFeaturesVersion) {
-    throw InputError(source, fmt::format("frame-feature file version {} is not supported (expected {})", version,
-                                         kFrameFeaturesVersion));
+  if (version != kFrameFeaturesVersion && version != kFrameFeaturesVoiceVersion) {
+    throw InputError(source, fmt::format("frame-feature file version {} is not supported (expected {} or {})", version,
+                                         kFrameFeaturesVersion, kFrameFeaturesVoiceVersion));
   }
+  const std::uint32_t extra = version == kFrameFeaturesVoiceVersion ? 5 : 4;
   const auto header = get<std::uint32_t>(bytes, 8);
   FrameFeatures f;
   f.fps = get<float>(bytes, 12);
@@ -137,7 +158,7 @@ FrameFeatures decode_frame_features(const std::string& bytes, const std::string&
   f.mel_bands = static_cast<int>(get<std::uint32_t>(bytes, 20));
   const auto columns = get<std::uint32_t>(bytes, 24);
   if (header < kHeaderBytes || !(f.fps > 0.0) || f.mel_bands <= 0 || f.mel_bands > 1024 ||
-      columns != static_cast<std::uint32_t>(f.mel_bands) + 4) {
+      columns != static_cast<std::uint32_t>(f.mel_bands) + extra) {
     throw InputError(source, "corrupt frame-feature header");
   }
   const std::size_t expected = header + static_cast<std::size_t>(frames) * columns * 4;
@@ -148,6 +169,7 @@ FrameFeatures decode_frame_features(const std::string& bytes, const std::string&
   const auto bands = static_cast<std::size_t>(f.mel_bands);
   f.log_mel.resize(frames * bands);
   for (auto* v : {&f.f0_hz, &f.voicing, &f.loudness_dbfs, &f.onset_strength}) v->resize(frames);
+  if (extra == 5) f.voice_probability.resize(frames);
   const char* row = bytes.data() + header;
   for (std::size_t k = 0; k < frames; ++k, row += columns * 4) {
     std::memcpy(f.log_mel.data() + k * bands, row, bands * 4);
@@ -155,6 +177,7 @@ FrameFeatures decode_frame_features(const std::string& bytes, const std::string&
     std::memcpy(&f.voicing[k], row + bands * 4 + 4, 4);
     std::memcpy(&f.loudness_dbfs[k], row + bands * 4 + 8, 4);
     std::memcpy(&f.onset_strength[k], row + bands * 4 + 12, 4);
+    if (extra == 5) std::memcpy(&f.voice_probability[k], row + bands * 4 + 16, 4);
   }
   return f;
 }
@@ -168,10 +191,13 @@ FrameFeatures read_frame_features(const std::filesystem::path& path) {
 }
 
 std::string frame_features_csv(const FrameFeatures& f) {
-  std::string out = "time_s,f0_hz,voicing,loudness_dbfs,onset_strength\n";
+  const bool voice = f.voice_probability.size() == f.frames() && f.frames() > 0;
+  std::string out = voice ? "time_s,f0_hz,voicing,loudness_dbfs,onset_strength,voice_probability\n"
+                          : "time_s,f0_hz,voicing,loudness_dbfs,onset_strength\n";
   for (std::size_t k = 0; k < f.frames(); ++k) {
-    out += fmt::format("{:.4f},{:.2f},{:.3f},{:.2f},{:.4f}\n", f.time(k), f.f0_hz[k], f.voicing[k],
-                       f.loudness_dbfs[k], f.onset_strength[k]);
+    out += fmt::format("{:.4f},{:.2f},{:.3f},{:.2f},{:.4f}", f.time(k), f.f0_hz[k], f.voicing[k], f.loudness_dbfs[k],
+                       f.onset_strength[k]);
+    out += voice ? fmt::format(",{:.3f}\n", f.voice_probability[k]) : std::string("\n");
   }
   return out;
 }

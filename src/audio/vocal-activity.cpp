@@ -84,4 +84,18 @@ double active_seconds(const std::vector<Phrase>& phrases, double start, double e
   return total;
 }
 
+std::vector<Phrase> intersect_phrases(const std::vector<Phrase>& phrases, const std::vector<Phrase>& spans,
+                                      double min_s) {
+  std::vector<Phrase> out;
+  std::size_t k = 0;
+  for (const auto& p : phrases) {
+    while (k < spans.size() && spans[k].end <= p.start) ++k;
+    for (std::size_t j = k; j < spans.size() && spans[j].start < p.end; ++j) {
+      const Phrase part{std::max(p.start, spans[j].start), std::min(p.end, spans[j].end)};
+      if (part.duration() >= min_s) out.push_back(part);
+    }
+  }
+  return out;
+}
+
 }  // namespace t2s

@@ -16,6 +16,7 @@ struct AnalyzeOptions {
   std::string accompaniment;
   std::string vocals;
   bool separate_vocals = false;
+  std::string voice_detector;
   std::string asr_url;
   std::string asr_model = "whisper-1";
   double asr_timeout_s = 300.0;
@@ -33,6 +34,7 @@ void run_analyze(const AnalyzeOptions& o) {
   options.accompaniment = o.accompaniment;
   options.vocals = o.vocals;
   options.separate_vocals = o.separate_vocals;
+  options.voice_detector = o.voice_detector;
   if (!o.asr_url.empty()) {
     AsrConfig asr;
     asr.url = o.asr_url;
@@ -60,6 +62,10 @@ void add_analyze_command(CLI::App& root, CommandRegistry& registry) {
   add_lyrics_option(cmd, &o->lyrics);
   add_language_option(cmd, &o->language);
   add_vocals_options(cmd, &o->vocals, &o->separate_vocals);
+  cmd->add_option("--voice-detector", o->voice_detector,
+                  "Singing-voice detector file (think2sing train-voice), or 'none' for the hand-made cues alone "
+                  "(default: the shipped one)")
+      ->envname("THINK2SING_VOICE_DETECTOR");
   cmd->add_option("--accompaniment", o->accompaniment, "Accompaniment/mix file for beat tracking (default: the input itself)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--asr-url", o->asr_url, "OpenAI-compatible transcription endpoint base URL, used when no lyrics are given")

@@ -11,6 +11,8 @@
 
 #include "test-songs.h"
 #include "think2sing/audio/frame-features.h"
+#include "think2sing/audio/voice-detector.h"
+#include "think2sing/io/wav-file.h"
 
 namespace fs = std::filesystem;
 using namespace t2s;
@@ -84,7 +86,9 @@ TEST(AnalyzeCli, WritesAnalysisLinesFeaturesAndFrames) {
   EXPECT_EQ(f.frames(), j["frames"].get<std::size_t>());
   EXPECT_NEAR(static_cast<double>(f.frames()), j["duration_s"].get<double>() * 25.0, 1.0);
   const std::string csv = read(work_dir() / "frames.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "time_s,f0_hz,voicing,loudness_dbfs,onset_strength");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), find_voice_detector()
+                                               ? "time_s,f0_hz,voicing,loudness_dbfs,onset_strength,voice_probability"
+                                               : "time_s,f0_hz,voicing,loudness_dbfs,onset_strength");
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.frames() + 1);
 
   // Global thresholds from a file replace the singer's percentiles.
@@ -116,4 +120,61 @@ TEST(AnalyzeCli, BadAudioIsAUserErrorNamingTheFile) {
   std::ofstream(text) << "RIFF but not really\n";
   EXPECT_EQ(run("analyze '" + text.string() + "' -o '" + (work_dir() / "never").string() + "'", &err), 2);
   EXPECT_NE(err.find("error: cannot read '" + text.string() + "'"), std::string::npos) << err;
+}
+
+// Issue 38: with the shipped voice detector, a band alone yields no line. The first 10.5 s of
+// fishin_en_band (real, CC BY 3.0) are its instrumental intro (the voice enters at 11.1 s); the
+// detector never heard this recording in training (data/voice-detector/SOURCES.md).
+TEST(AnalyzeCli, AnInstrumentalGetsNoLinesAndAWarning) {
+  if (!find_voice_detector()) GTEST_SKIP() << "no voice detector installed";
+  const fs::path song = fs::path(T2S_TEST_DATA) / "real" / "fishin_en_band.flac";
+  MonoAudio intro = read_mono_audio(song);
+  intro.samples.resize(static_cast<std::size_t>(10.5 * intro.sample_rate));
+  const fs::path wav = work_dir() / "fishin-intro.wav";
+  write_wav(wav, intro.samples, intro.sample_rate);
+  for (const bool lyrics : {false, true}) {
+    const fs::path out = work_dir() / (lyrics ? "intro-lyrics" : "intro");
+    const fs::path text = work_dir() / "intro.txt";
+    std::ofstream(text) << "let's go fishin' down by the river\nwe'll catch a big one\n";
+    std::string err;
+    ASSERT_EQ(run("analyze '" + wav.string() + "' -o '" + out.string() + "'" +
+                      (lyrics ? " --lyrics '" + text.string() + "'" : std::string()),
+                  &err),
+              0)
+        << err;
+    const auto j = nlohmann::json::parse(read(out / "analysis.json"));
+    EXPECT_TRUE(j["lines"].empty()) << j["lines"].dump();
+    EXPECT_TRUE(j["phrases"].empty()) << j["phrases"].dump();
+    EXPECT_FALSE(j["voice_detector"].is_null());
+    EXPECT_NE(err.find("no singing voice found"), std::string::npos) << err;
+    if (lyrics) {
+      EXPECT_NE(err.find("timed lyrics (LRC)"), std::string::npos) << err;
+    }
+  }
+}
+
+// Issue 38 item 3: without lyrics, no untexted unit starts in fishin's instrumental intro or break.
+TEST(AnalyzeCli, UntextedUnitsStayOutOfTheBandsIntroAndBreaks) {
+  if (!find_voice_detector()) GTEST_SKIP() << "no voice detector installed";
+  const fs::path real = fs::path(T2S_TEST_DATA) / "real";
+  const fs::path out = work_dir() / "fishin";
+  std::string err;
+  ASSERT_EQ(run("analyze '" + (real / "fishin_en_band.flac").string() + "' --frames '" + (out / "f.csv").string() +
+                    "' -o '" + out.string() + "'",
+                &err),
+            0)
+      << err;
+  const auto truth = nlohmann::json::parse(read(real / "fishin_en_band.json"));
+  const auto j = nlohmann::json::parse(read(out / "analysis.json"));
+  ASSERT_FALSE(j["lines"].empty());
+  for (const auto& l : j["lines"]) {
+    const double s = l["start"].get<double>();
+    for (const auto& x : truth["instrumental"])
+      EXPECT_FALSE(s >= x[0].get<double>() && s < x[1].get<double>() - 0.2)
+          << "an untexted unit starts at " << s << " s, inside the instrumental " << x[0] << "-" << x[1];
+  }
+  // The features carry the detector's probability (features.t2sf version 2, the CSV's sixth column).
+  const FrameFeatures f = read_frame_features(out / "features.t2sf");
+  ASSERT_EQ(f.voice_probability.size(), f.frames());
+  EXPECT_NE(read(out / "f.csv").find(",voice_probability\n"), std::string::npos);
 }

@@ -92,9 +92,12 @@ TEST(FrameFeatures, BinaryFileRoundTripsAndRejectsDamage) {
 
   EXPECT_THROW(decode_frame_features(bytes.substr(0, bytes.size() - 4), "cut"), InputError);
   EXPECT_THROW(decode_frame_features("RIFF" + bytes.substr(4), "magic"), InputError);
-  std::string v2 = bytes;
+  std::string v3 = bytes;
+  v3[4] = 3;
+  EXPECT_THROW(decode_frame_features(v3, "version"), InputError);
+  std::string v2 = bytes;  // version 2 promises a fifth column this file lacks
   v2[4] = 2;
-  EXPECT_THROW(decode_frame_features(v2, "version"), InputError);
+  EXPECT_THROW(decode_frame_features(v2, "version 2"), InputError);
 
   const fs::path dir = fs::path(T2S_TEST_WORK) / "frame-features";
   fs::create_directories(dir);
@@ -106,6 +109,34 @@ TEST(FrameFeatures, BinaryFileRoundTripsAndRejectsDamage) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "time_s,f0_hz,voicing,loudness_dbfs,onset_strength");
   EXPECT_NE(csv.find("\n0.0333,0.00,0.100,-21.00,0.5000\n"), std::string::npos) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+}
+
+TEST(FrameFeatures, TheVoiceProbabilityIsAFifthColumnOfVersion2) {
+  FrameFeatures f;
+  f.fps = 50.0;  // 2 hops a frame
+  f.mel_bands = 2;
+  const std::vector<float> hops = {0.0f, 0.2f, 0.4f, 0.6f, 0.8f, 1.0f, 1.0f};
+  for (int k = 0; k < 4; ++k) {
+    f.log_mel.insert(f.log_mel.end(), {1.0f, 2.0f});
+    for (auto* v : {&f.f0_hz, &f.voicing, &f.loudness_dbfs, &f.onset_strength}) v->push_back(0.0f);
+  }
+  // frame k: the hops centred in [(k - 0.5) / 50, (k + 0.5) / 50) = hops 2k - 1 and 2k
+  f.voice_probability = pool_hop_values(hops, f.fps, f.frames());
+  ASSERT_EQ(f.voice_probability.size(), 4u);
+  EXPECT_FLOAT_EQ(f.voice_probability[0], 0.0f);
+  EXPECT_FLOAT_EQ(f.voice_probability[1], 0.3f);
+  EXPECT_FLOAT_EQ(f.voice_probability[3], 1.0f);
+  const std::string bytes = encode_frame_features(f);
+  EXPECT_EQ(bytes[4], 2);
+  EXPECT_EQ(bytes.size(), 32u + 4u * 7u * 4u);
+  EXPECT_EQ(decode_frame_features(bytes, "mem").voice_probability, f.voice_probability);
+  const std::string csv = frame_features_csv(f);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "time_s,f0_hz,voicing,loudness_dbfs,onset_strength,voice_probability");
+  f.voice_probability.pop_back();
+  EXPECT_THROW(encode_frame_features(f), InternalError);
+  // Above 100 fps a frame without a hop repeats the one before.
+  const auto fast = pool_hop_values(hops, 200.0, 8);
+  EXPECT_FLOAT_EQ(fast[1], fast[0]);
 }
 
 TEST(FramePooler, RejectsNonPositiveFrameRates) {

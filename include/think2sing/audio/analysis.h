@@ -41,6 +41,9 @@ struct AnalysisOptions {
   // features (vocal separation, in the same decode) into Analysis::voice, for the jaw stage's
   // live-voice gate (motion/jaw-voicing.h). About 4x the cost of the analysis alone.
   bool voice_features = false;
+  // The singing-voice detector (voice-detector.h): a detector file; empty: the shipped one when
+  // installed (find_voice_detector()); "none": the hand-made cues alone (vocal activity).
+  std::string voice_detector;
   std::optional<AsrConfig> asr;                // used when no lyrics are given
   std::optional<DescriptorThresholds> thresholds;  // global thresholds; default: this singer's lines
   double untexted_gap_s = 0.35;                // untexted units: phrases closer than this are joined
@@ -76,7 +79,12 @@ struct Analysis {
   std::string vocals_source = "separated";  // "separated", "stem" or "mix" (the input as it is)
   std::string vocals_path;                  // the stem, when vocals_source is "stem"
   double silence_rate = 0.0;         // non-vocal segments / all segments (see analysis_json)
-  std::vector<Phrase> phrases;       // detected vocal activity
+  std::vector<Phrase> phrases;       // detected vocal activity (inside voice_activity, with a detector)
+  // The singing-voice detector's view: per 10 ms hop the probability that a voice sings, and the
+  // spans where it does; both empty without a detector (voice_detector names the file used).
+  std::vector<float> voice_probability;
+  std::vector<Phrase> voice_activity;
+  std::string voice_detector;
   std::vector<HopFeature> hops;      // 10 ms detector outputs
   FrameFeatures frames;              // at options.fps
   // The vocal estimate's features when `frames` are the mix's and voice_features was asked for;

@@ -31,6 +31,10 @@ class FeatureExtractor {
   std::int64_t samples_seen() const { return total_samples_; }
   double duration() const { return static_cast<double>(total_samples_) / kSampleRate; }
   const std::vector<HopFeature>& hops() const { return hops_; }
+  // Also keeps every hop's log-mel (MelConfig{}.bands values per hop, 32 KB per second): the
+  // singing-voice detector's input (voice-detector.h). Call before the first process().
+  void keep_hop_mel() { keep_hop_mel_ = true; }
+  const std::vector<float>& hop_mel() const { return hop_mel_; }  // [hops().size() * bands]
   FrameFeatures take_frames() { return std::move(frames_); }
 
   static constexpr int kSampleRate = 16000;
@@ -44,12 +48,14 @@ class FeatureExtractor {
   std::int64_t total_samples_ = 0;
   std::int64_t next_hop_ = 0;
   bool with_pitch_ = true;
+  bool keep_hop_mel_ = false;
   MelSpectrogram mel_;
   PitchTracker pitch_;
   OnsetStrength onset_;
   FramePooler pooler_;
   std::vector<float> mel_frame_;
   std::vector<HopFeature> hops_;
+  std::vector<float> hop_mel_;
   FrameFeatures frames_;
 };
 

@@ -3,10 +3,11 @@
 // (default 30 fps), and their binary file `features.t2sf` (see docs/FORMATS.md):
 //
 //   header, 32 bytes, little-endian:
-//     char[4] magic "T2SF", u32 version (1), u32 header_bytes (32), f32 fps,
-//     u32 frames, u32 mel_bands, u32 columns (= mel_bands + 4), u32 reserved (0)
+//     char[4] magic "T2SF", u32 version (1, or 2 with the voice probability), u32 header_bytes (32),
+//     f32 fps, u32 frames, u32 mel_bands, u32 columns (= mel_bands + 4; version 2: + 5), u32 reserved (0)
 //   body: f32 [frames][columns], row-major, little-endian:
-//     ln-mel power [mel_bands], f0_hz (0 = unvoiced), voicing (0-1), loudness_dbfs, onset_strength
+//     ln-mel power [mel_bands], f0_hz (0 = unvoiced), voicing (0-1), loudness_dbfs, onset_strength,
+//     version 2 only: voice_probability (0-1, the singing-voice detector's, voice-detector.h)
 //
 // Frame k stands for time k / fps and pools the 10 ms analysis hops centred in
 // [(k - 0.5) / fps, (k + 0.5) / fps); above 100 fps a frame without a hop repeats the
@@ -20,6 +21,7 @@ namespace t2s {
 
 inline constexpr char kFrameFeaturesMagic[4] = {'T', '2', 'S', 'F'};
 inline constexpr unsigned kFrameFeaturesVersion = 1;
+inline constexpr unsigned kFrameFeaturesVoiceVersion = 2;  // with the voice_probability column
 inline constexpr double kDefaultMotionFps = 30.0;
 
 // Features of one 10 ms analysis hop (the rate every detector runs at).
@@ -40,6 +42,7 @@ struct FrameFeatures {
   std::vector<float> voicing;  // [frames()], mean hop voicing
   std::vector<float> loudness_dbfs;
   std::vector<float> onset_strength;  // max over the frame's hops
+  std::vector<float> voice_probability;  // [frames()] mean over the frame's hops, or empty (no detector)
 
   std::size_t frames() const { return f0_hz.size(); }
   double time(std::size_t k) const { return static_cast<double>(k) / fps; }
@@ -70,7 +73,11 @@ class FramePooler {
   std::vector<float> last_mel_;
 };
 
-// Serialises to the binary layout above.
+// Per-hop values (kHopSeconds apart) pooled into `frames` frames at `fps` by the rule above (the mean
+// of the hops centred in a frame; a frame without one repeats the frame before).
+std::vector<float> pool_hop_values(const std::vector<float>& hop_values, double fps, std::size_t frames);
+
+// Serialises to the binary layout above (version 2 when voice_probability is set).
 std::string encode_frame_features(const FrameFeatures& features);
 // Parses the binary layout; throws InputError naming `source` when malformed.
 FrameFeatures decode_frame_features(const std::string& bytes, const std::string& source);

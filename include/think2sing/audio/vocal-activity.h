@@ -34,6 +34,10 @@ std::vector<Phrase> detect_phrases(const std::vector<HopFeature>& hops, const Vo
 // Joins consecutive phrases separated by less than `min_gap_s` (for untexted units).
 std::vector<Phrase> merge_phrases(const std::vector<Phrase>& phrases, double min_gap_s);
 
+// The parts of `phrases` inside `spans` (both in time order), shorter than min_s dropped.
+std::vector<Phrase> intersect_phrases(const std::vector<Phrase>& phrases, const std::vector<Phrase>& spans,
+                                      double min_s = 0.05);
+
 // Seconds of phrase time inside [start, end).
 double active_seconds(const std::vector<Phrase>& phrases, double start, double end);
 
