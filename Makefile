@@ -7,7 +7,7 @@ BIN      := $(BUILD)/bin/think2sing
 DEMO_OUT ?= demo-out
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: setup configure build binary test demo model results clean fuzz test-sanitize
+.PHONY: setup configure build binary test demo model voice-model results clean fuzz test-sanitize
 
 setup:
 	bash scripts/setup.sh
@@ -36,6 +36,10 @@ demo: binary
 # Retrains the embedded default model (models/think2sing-small.*) from scratch; see docs/MODEL.md.
 model: binary
 	bash scripts/make-model.sh $(BIN) $(BUILD)/model-work
+
+# Retrains the shipped singing-voice detector (models/think2sing-voice.npz); see docs/VOICE.md.
+voice-model: binary
+	bash scripts/make-voice-model.sh $(BIN) $(BUILD)/model-work
 
 # libFuzzer targets (clang) for every parser of user input, tests/fuzz/; each runs FUZZ_SECONDS on its
 # seed corpus after replaying tests/fuzz/regressions/. See docs/RELIABILITY.md.

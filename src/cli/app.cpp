@@ -48,6 +48,7 @@ std::unique_ptr<Program> make_program() {
   add_index_command(*app, r);
   add_subtitles_command(*app, r);
   add_train_command(*app, r);
+  add_train_voice_command(*app, r);
   add_animate_command(*app, r);
   add_render_command(*app, r);
   add_export_command(*app, r);

@@ -36,6 +36,7 @@ void add_eval_command(CLI::App& root, CommandRegistry& registry);
 void add_serve_command(CLI::App& root, CommandRegistry& registry);
 void add_bench_command(CLI::App& root, CommandRegistry& registry);
 void add_lips_command(CLI::App& root, CommandRegistry& registry);
+void add_train_voice_command(CLI::App& root, CommandRegistry& registry);
 
 // Throws NotImplementedError for a declared capability that is not built yet (exit 2).
 [[noreturn]] void not_built(const std::string& command);

@@ -28,6 +28,10 @@ struct Arrangement {
 // of the band.
 Arrangement arrange_band(const Score& score, const ScoreTiming& timing, std::mt19937_64& rng);
 
+// The voice's room: a Schroeder reverb (four combs, two all-passes) of a mono signal, all wet. The
+// mix's voice is (1 - reverb_wet) x vocal + reverb_wet x voice_room(vocal).
+std::vector<float> voice_room(const std::vector<float>& x, int sample_rate);
+
 struct Mix {
   std::vector<float> interleaved;  // stereo, peak 0.9
   double voice_over_band_db = 0.0;
