@@ -35,5 +35,17 @@ done
 "$bin" index eval "$work/data" --index "$models/think2sing-small.agra.sqlite" -o "$work/results/retrieval.md" > /dev/null
 /usr/bin/python3 "$root/scripts/results-markdown.py" "$work/results" "$eval_seconds" \
   "synth --songs $songs --seed 2026 --lyric-disjoint; eval --max-clips $clips" > "$out.tmp"
+{
+  echo
+  echo "## The voice in a full mix (issue 38: \`scripts/band-alignment.py\` on tests/data/real, docs/VOICE.md)"
+  echo
+  echo "With the shipped singing-voice detector:"
+  echo
+  /usr/bin/python3 "$root/scripts/band-alignment.py" "$bin"
+  echo
+  echo "Without it (\`--voice-detector none\`: voicing and energy alone):"
+  echo
+  /usr/bin/python3 "$root/scripts/band-alignment.py" "$bin" --voice-detector none
+} >> "$out.tmp"
 mv "$out.tmp" "$out"
 echo "make-results: wrote $out in $(( $(date +%s) - start )) s" >&2
