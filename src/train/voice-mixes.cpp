@@ -99,6 +99,19 @@ const VoiceTrack& pick(const std::vector<VoiceTrack>& v, std::size_t lo, std::si
   return v[std::uniform_int_distribution<std::size_t>(lo, hi - 1)(rng)];
 }
 
+// One of tracks[0, first) with probability `share` (always when those are all there are), else one of
+// the rest: the real voices or bands among the synthetic ones.
+const VoiceTrack& pick_part(const std::vector<VoiceTrack>& tracks, std::size_t first, double share, std::mt19937_64& rng) {
+  const bool front = first > 0 && (first == tracks.size() || std::uniform_real_distribution<double>(0.0, 1.0)(rng) < share);
+  return front ? pick(tracks, 0, first, rng) : pick(tracks, first, tracks.size(), rng);
+}
+
+// x in a room: (1 - wet) x + wet x voice_room(x), in place.
+void in_room(std::vector<float>& x, double wet) {
+  const auto room = voice_room(x, kRate);
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = static_cast<float>((1.0 - wet) * x[k] + wet * room[k]);
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> hop_labels(std::size_t samples, const std::vector<std::pair<double, double>>& spans) {
@@ -158,11 +171,7 @@ void add_corpus_material(VoiceMaterial& material, const fs::path& corpus, int ma
     const auto sung = hop_labels(mix.size(), spans);
     // The mix's voice: the stem in the corpus' room; the band is what the voice does not explain.
     std::vector<float> wet = vocal;
-    if (s.reverb > 0.0) {
-      const auto room = voice_room(vocal, kRate);
-      for (std::size_t k = 0; k < wet.size(); ++k)
-        wet[k] = static_cast<float>((1.0 - s.reverb) * vocal[k] + s.reverb * room[k]);
-    }
+    if (s.reverb > 0.0) in_room(wet, s.reverb);
     double vm = 0.0, vv = 0.0;
     for (std::size_t k = 0; k < mix.size(); ++k) {
       vm += static_cast<double>(wet[k]) * mix[k];
@@ -298,25 +307,14 @@ std::vector<VoiceClip> make_voice_clips(const VoiceMaterial& material, int count
     } else {
       const bool with_voice = kind >= 0.35, with_band = kind < 0.9;
       if (with_voice) {
-        const bool real =
-            material.real_voices > 0 && (material.real_voices == material.voices.size() || u(rng) < 0.15);
-        const VoiceTrack& v = real ? pick(material.voices, 0, material.real_voices, rng)
-                                   : pick(material.voices, material.real_voices, material.voices.size(), rng);
-        crop(v, n, rng, voice, sung);
+        crop(pick_part(material.voices, material.real_voices, 0.15, rng), n, rng, voice, sung);
         const double wet = 0.4 * u(rng);
-        if (wet > 0.02) {
-          const auto room = voice_room(voice, kRate);
-          for (std::size_t k = 0; k < n; ++k) voice[k] = static_cast<float>((1.0 - wet) * voice[k] + wet * room[k]);
-        }
+        if (wet > 0.02) in_room(voice, wet);
       } else {
         sung.assign((n - 1) / kHop + 1, 0);
       }
       if (with_band) {
-        const bool real =
-            material.real_bands > 0 && (material.real_bands == material.bands.size() || u(rng) < 0.45);
-        const VoiceTrack& b = real ? pick(material.bands, 0, material.real_bands, rng)
-                                   : pick(material.bands, material.real_bands, material.bands.size(), rng);
-        crop(b, n, rng, band, unused);
+        crop(pick_part(material.bands, material.real_bands, 0.45, rng), n, rng, band, unused);
         if (u(rng) < 0.25) {  // a denser band: a second one under it
           std::vector<float> second;
           crop(pick(material.bands, 0, material.bands.size(), rng), n, rng, second, unused);
@@ -324,11 +322,7 @@ std::vector<VoiceClip> make_voice_clips(const VoiceMaterial& material, int count
                            std::max(1e-9, rms(second.data(), n));
           for (std::size_t k = 0; k < n; ++k) band[k] += static_cast<float>(g * second[k]);
         }
-        if (u(rng) < 0.4) {  // the band in a room of its own
-          const double wet = 0.5 * u(rng);
-          const auto room = voice_room(band, kRate);
-          for (std::size_t k = 0; k < n; ++k) band[k] = static_cast<float>((1.0 - wet) * band[k] + wet * room[k]);
-        }
+        if (u(rng) < 0.4) in_room(band, 0.5 * u(rng));  // the band in a room of its own
         shelve(band, 200.0 + 400.0 * u(rng), -6.0 + 12.0 * u(rng), false);
         shelve(band, 2000.0 + 4000.0 * u(rng), -6.0 + 12.0 * u(rng), true);
       }
