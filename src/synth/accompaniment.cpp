@@ -97,6 +97,36 @@ double active_rms(const std::vector<float>& x) {
   return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
 }
 
+// Schroeder reverb (four combs, two all-passes) of a mono signal, all wet: the voice's room.
+std::vector<float> room(const std::vector<float>& x, int sample_rate) {
+  std::vector<float> wet(x.size(), 0.0f);
+  const double scale = sample_rate / 16000.0;
+  for (int delay_ms10 : {297, 371, 411, 437}) {
+    const auto d = static_cast<std::size_t>(delay_ms10 * 1.6 * scale);
+    std::vector<float> buf(d, 0.0f);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const float y = buf[k];
+      buf[k] = x[i] + 0.8f * y;
+      k = (k + 1) % d;
+      wet[i] += 0.25f * y;
+    }
+  }
+  for (int delay : {556, 185}) {
+    const auto d = static_cast<std::size_t>(delay * scale);
+    std::vector<float> buf(d, 0.0f);
+    std::size_t k = 0;
+    for (auto& v : wet) {
+      const float b = buf[k];
+      const float y = -0.7f * v + b;
+      buf[k] = v + 0.7f * y;
+      k = (k + 1) % d;
+      v = y;
+    }
+  }
+  return wet;
+}
+
 }  // namespace
 
 Arrangement arrange_band(const Score& s, const ScoreTiming& timing, std::mt19937_64& rng) {
@@ -189,41 +219,15 @@ Arrangement arrange_band(const Score& s, const ScoreTiming& timing, std::mt19937
   return a;
 }
 
-std::vector<float> voice_room(const std::vector<float>& x, int sample_rate) {
-  std::vector<float> wet(x.size(), 0.0f);
-  const double scale = sample_rate / 16000.0;
-  for (int delay_ms10 : {297, 371, 411, 437}) {
-    const auto d = static_cast<std::size_t>(delay_ms10 * 1.6 * scale);
-    std::vector<float> buf(d, 0.0f);
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const float y = buf[k];
-      buf[k] = x[i] + 0.8f * y;
-      k = (k + 1) % d;
-      wet[i] += 0.25f * y;
-    }
-  }
-  for (int delay : {556, 185}) {
-    const auto d = static_cast<std::size_t>(delay * scale);
-    std::vector<float> buf(d, 0.0f);
-    std::size_t k = 0;
-    for (auto& v : wet) {
-      const float b = buf[k];
-      const float y = -0.7f * v + b;
-      buf[k] = v + 0.7f * y;
-      k = (k + 1) % d;
-      v = y;
-    }
-  }
-  return wet;
+
+void in_room(std::vector<float>& x, int sample_rate, double wet) {
+  const auto reverb = room(x, sample_rate);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>((1.0 - wet) * x[i] + wet * reverb[i]);
 }
 
 Mix mix_tracks(const std::vector<float>& vocal, const StereoAudio& band, double voice_over_band_db, double reverb_wet) {
   std::vector<float> voice = vocal;
-  if (reverb_wet > 0.0) {
-    const auto wet = voice_room(vocal, band.sample_rate);
-    for (std::size_t i = 0; i < voice.size(); ++i) voice[i] = static_cast<float>((1.0 - reverb_wet) * voice[i] + reverb_wet * wet[i]);
-  }
+  if (reverb_wet > 0.0) in_room(voice, band.sample_rate, reverb_wet);
   std::vector<float> mono(band.left.size());
   for (std::size_t i = 0; i < mono.size(); ++i) mono[i] = 0.5f * (band.left[i] + band.right[i]);
   const double rv = active_rms(voice), rb = active_rms(mono);

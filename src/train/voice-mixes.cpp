@@ -106,10 +106,14 @@ const VoiceTrack& pick_part(const std::vector<VoiceTrack>& tracks, std::size_t f
   return front ? pick(tracks, 0, first, rng) : pick(tracks, first, tracks.size(), rng);
 }
 
-// x in a room: (1 - wet) x + wet x voice_room(x), in place.
-void in_room(std::vector<float>& x, double wet) {
-  const auto room = voice_room(x, kRate);
-  for (std::size_t k = 0; k < x.size(); ++k) x[k] = static_cast<float>((1.0 - wet) * x[k] + wet * room[k]);
+// Per hop of `samples` (a clean voice), 1 inside its own vocal activity.
+std::vector<std::uint8_t> activity_labels(const std::vector<float>& samples) {
+  FeatureExtractor fe;
+  fe.process(samples.data(), samples.size());
+  fe.finish();
+  std::vector<std::pair<double, double>> spans;
+  for (const auto& p : detect_phrases(fe.hops())) spans.emplace_back(p.start, p.end);
+  return hop_labels(samples.size(), spans);
 }
 
 }  // namespace
@@ -163,15 +167,10 @@ void add_corpus_material(VoiceMaterial& material, const fs::path& corpus, int ma
     std::vector<float> vocal = read_analysis_rate(s.dir / "vocal.wav");
     std::vector<float> mix = read_analysis_rate(s.dir / "mix.wav");
     vocal.resize(mix.size(), 0.0f);
-    FeatureExtractor fe;
-    fe.process(vocal.data(), vocal.size());
-    fe.finish();
-    std::vector<std::pair<double, double>> spans;
-    for (const auto& p : detect_phrases(fe.hops())) spans.emplace_back(p.start, p.end);
-    const auto sung = hop_labels(mix.size(), spans);
+    const auto sung = activity_labels(vocal);
     // The mix's voice: the stem in the corpus' room; the band is what the voice does not explain.
     std::vector<float> wet = vocal;
-    if (s.reverb > 0.0) in_room(wet, s.reverb);
+    if (s.reverb > 0.0) in_room(wet, kRate, s.reverb);
     double vm = 0.0, vv = 0.0;
     for (std::size_t k = 0; k < mix.size(); ++k) {
       vm += static_cast<double>(wet[k]) * mix[k];
@@ -218,13 +217,9 @@ void add_real_voice(VoiceMaterial& material, VoiceTrack voice) {
 
 void add_clean_voice(VoiceMaterial& material, const fs::path& audio) {
   std::vector<float> samples = read_analysis_rate(audio);
-  FeatureExtractor fe;
-  fe.process(samples.data(), samples.size());
-  fe.finish();
-  std::vector<std::pair<double, double>> spans;
-  for (const auto& p : detect_phrases(fe.hops())) spans.emplace_back(p.start, p.end);
-  if (spans.empty()) throw InputError(audio.string(), "no singing found in this clean voice");
-  auto sung = hop_labels(samples.size(), spans);
+  auto sung = activity_labels(samples);
+  if (std::find(sung.begin(), sung.end(), 1) == sung.end())
+    throw InputError(audio.string(), "no singing found in this clean voice");
   add_real_voice(material, {audio.stem().string(), std::move(samples), std::move(sung)});
 }
 
@@ -309,7 +304,7 @@ std::vector<VoiceClip> make_voice_clips(const VoiceMaterial& material, int count
       if (with_voice) {
         crop(pick_part(material.voices, material.real_voices, 0.15, rng), n, rng, voice, sung);
         const double wet = 0.4 * u(rng);
-        if (wet > 0.02) in_room(voice, wet);
+        if (wet > 0.02) in_room(voice, kRate, wet);
       } else {
         sung.assign((n - 1) / kHop + 1, 0);
       }
@@ -322,7 +317,7 @@ std::vector<VoiceClip> make_voice_clips(const VoiceMaterial& material, int count
                            std::max(1e-9, rms(second.data(), n));
           for (std::size_t k = 0; k < n; ++k) band[k] += static_cast<float>(g * second[k]);
         }
-        if (u(rng) < 0.4) in_room(band, 0.5 * u(rng));  // the band in a room of its own
+        if (u(rng) < 0.4) in_room(band, kRate, 0.5 * u(rng));  // the band in a room of its own
         shelve(band, 200.0 + 400.0 * u(rng), -6.0 + 12.0 * u(rng), false);
         shelve(band, 2000.0 + 4000.0 * u(rng), -6.0 + 12.0 * u(rng), true);
       }

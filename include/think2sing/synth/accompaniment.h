@@ -28,9 +28,9 @@ struct Arrangement {
 // of the band.
 Arrangement arrange_band(const Score& score, const ScoreTiming& timing, std::mt19937_64& rng);
 
-// The voice's room: a Schroeder reverb (four combs, two all-passes) of a mono signal, all wet. The
-// mix's voice is (1 - reverb_wet) x vocal + reverb_wet x voice_room(vocal).
-std::vector<float> voice_room(const std::vector<float>& x, int sample_rate);
+// `x` (mono) in the voice's room, in place: (1 - wet) x + wet x a Schroeder reverb of x (four
+// combs, two all-passes). The mix's voice is the vocal in the room with reverb_wet.
+void in_room(std::vector<float>& x, int sample_rate, double wet);
 
 struct Mix {
   std::vector<float> interleaved;  // stereo, peak 0.9
