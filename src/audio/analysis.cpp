@@ -209,6 +209,7 @@ Analysis analyze_audio(const std::filesystem::path& audio, const AnalysisOptions
   // voice better than the detector does (docs/VOICE.md).
   const SingingEvidence evidence = singing_evidence(a.hops);
   const bool accompanied = evidence.accompaniment >= 0.5;
+  a.accompanied = accompanied;
   const auto voiced = [&](std::vector<Phrase> p) {
     return detector && accompanied ? intersect_phrases(p, a.voice_activity) : p;
   };
@@ -337,6 +338,7 @@ nlohmann::json analysis_json(const Analysis& a) {
       {"phrases", phrases},
       {"voice_detector", a.voice_detector.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.voice_detector)},
       {"voice_activity", a.voice_detector.empty() ? nlohmann::json(nullptr) : voice_activity},
+      {"accompanied", a.accompanied},
       {"language", a.language.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.language)},
       {"phonemes", phonemes},
       {"unknown_words", a.unknown_words},

@@ -262,7 +262,7 @@ MotionSequence Generator::generate(const FrameFeatures& features, const std::vec
 void Generator::finish_motion(MotionSequence& out, const FrameFeatures& features, const GenerateOptions& options) const {
   JawVoicing voicing;
   if (options.jaw_follows_voice) {
-    voicing = jaw_voicing(features, options.voice);
+    voicing = jaw_voicing(features, options.voice, options.voice_spans);
     apply_jaw_voicing(out, voicing, impl_->stats.motion_mean[static_cast<std::size_t>(impl_->config.num_expressions)]);
   }
   if (options.articulation)  // gated by the jaw stage's voice envelope (none with --free-jaw)

@@ -79,9 +79,33 @@ std::vector<float> syllable_dynamics(const FrameFeatures& voice, const JawVoicin
   smooth(m, voice.fps, config.attack_s, config.syllable_release_s, 1.0);
   return m;
 }
+// [T] in [0, 1]: 1 inside the (padded) spans, 0 outside, smoothed like the envelopes.
+std::vector<float> span_gate(const std::vector<Phrase>& spans, std::size_t frames, double fps,
+                             const JawVoicingConfig& config) {
+  if (fps <= 0) fps = kDefaultMotionFps;
+  std::vector<float> g(frames, 0.0f);
+  for (const Phrase& p : spans) {
+    const auto first = static_cast<std::ptrdiff_t>(std::ceil((p.start - config.voice_span_pad_s) * fps));
+    const auto last = static_cast<std::ptrdiff_t>(std::floor((p.end + config.voice_span_pad_s) * fps));
+    for (std::ptrdiff_t k = std::max<std::ptrdiff_t>(first, 0); k <= last && k < static_cast<std::ptrdiff_t>(frames); ++k)
+      g[static_cast<std::size_t>(k)] = 1.0f;
+  }
+  smooth(g, fps, config.attack_s, config.release_s, 1.0);
+  return g;
+}
+
+// The envelopes of `out` bounded by the detector's spans.
+void bound_by_spans(JawVoicing& out, const std::vector<Phrase>& spans, double fps, const JawVoicingConfig& config) {
+  const std::vector<float> g = span_gate(spans, out.loud.size(), fps, config);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    out.loud[k] *= g[k];
+    out.floor[k] *= g[k];
+  }
+}
 }  // namespace
 
-JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const JawVoicingConfig& config) {
+JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const std::vector<Phrase>* voice_spans,
+                       const JawVoicingConfig& config) {
   const std::size_t T = f.frames();
   if (voice && voice->frames() != T)
     throw UserError("jaw voicing: the voice's features have " + std::to_string(voice->frames()) + " frames, the song's " +
@@ -97,6 +121,7 @@ JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const
   if (out.live <= 0.0) {
     out.loud = level.loud;
     for (std::size_t k = 0; k < T; ++k) out.floor[k] = static_cast<float>(config.open_fraction * level.sung[k]);
+    if (voice_spans) bound_by_spans(out, *voice_spans, f.fps, config);
     return out;
   }
   const Envelopes live = smoothed(raw, f.fps, config.live_release_s, config);
@@ -111,6 +136,7 @@ JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const
     out.floor[k] = static_cast<float>((1.0 - w) * config.open_fraction * level.sung[k] +
                                       w * config.live_open_fraction * live.sung[k] * g * syllables[k]);
   }
+  if (voice_spans) bound_by_spans(out, *voice_spans, f.fps, config);
   return out;
 }
 

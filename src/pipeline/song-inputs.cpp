@@ -34,6 +34,7 @@ GenerateOptions song_generate_options(const Analysis& analysis, const GenerateOp
   GenerateOptions g = base;
   g.beats = analysis.beats.times;
   g.voice = analysis.voice_frames();
+  g.voice_spans = analysis.accompanied && !analysis.voice_detector.empty() ? &analysis.voice_activity : nullptr;
   g.articulation = articulation && !articulation->phones.empty() ? articulation : nullptr;
   return g;
 }

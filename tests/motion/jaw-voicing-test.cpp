@@ -140,5 +140,29 @@ TEST(JawVoicing, ALevelVoiceGetsTheStageAsWithoutItsFeatures) {
   EXPECT_THROW(jaw_voicing(song, &shorter), UserError);
 }
 
+TEST(JawVoicing, TheDetectorsSpansShutTheJawOutsideThemWithTheVoiceFeaturesOrWithout) {
+  // a band plays level notes throughout and is as loud as the voice: only the detector tells them apart
+  const FrameFeatures song = under_a_band(true, -20.0f), voice = under_a_band(false, -40.0f);
+  const std::vector<Phrase> spans = {{3.0, 7.0}};
+  for (const FrameFeatures* v : {static_cast<const FrameFeatures*>(nullptr), &voice}) {
+    const JawVoicing free = jaw_voicing(song, v), bounded = jaw_voicing(song, v, &spans);
+    for (std::size_t k = 0; k < 300; ++k) {
+      EXPECT_LE(bounded.loud[k], free.loud[k] + 1e-6f) << k;
+      EXPECT_LE(bounded.floor[k], free.floor[k] + 1e-6f) << k;
+    }
+    // shut well outside the span (the release's tail is under 1 % after 0.6 s) ...
+    for (std::size_t k : {0, 30, 60, 230, 260, 299}) EXPECT_LT(bounded.loud[k] + bounded.floor[k], 0.01f) << k;
+    // ... and as without the spans well inside it
+    for (std::size_t k = 110; k < 190; ++k) {
+      EXPECT_NEAR(bounded.loud[k], free.loud[k], 1e-3f) << k;
+      EXPECT_NEAR(bounded.floor[k], free.floor[k], 1e-3f) << k;
+    }
+  }
+  // no spans at all (the detector heard no voice): the jaw never opens
+  const std::vector<Phrase> none;
+  const JawVoicing shut = jaw_voicing(song, &voice, &none);
+  for (std::size_t k = 0; k < 300; ++k) EXPECT_EQ(shut.loud[k] + shut.floor[k], 0.0f) << k;
+}
+
 }  // namespace
 }  // namespace t2s

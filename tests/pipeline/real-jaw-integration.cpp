@@ -95,15 +95,15 @@ TEST_P(RealBandJaw, TheMouthDoesNotSingAlongWithTheBand) {
   std::printf("%s: jaw opening sung / instrumental %.2f, std sung / instrumental %.2f\n", name.c_str(), opening, spread);
   EXPECT_GE(opening, 4.0) << name;
   // slowmotiondream (no lyrics: the audio-only mouth) fell from 5.45 to 1.94 with the thirteenth
-  // retrain (seeds 0-3: 1.94, 1.73, 1.85, 1.85): the generator, trained on a corpus that sings, opens
-  // ~0.08 rad on the band's figure at 0.5-0.9 s of the intro, and the live-voice gate (the vocal
-  // estimate's pitch-moving share) lets half of it through. Finding the voice under a band is issue
-  // 38's; until then this recording is held to 1.5, the others to the issue-19 bar of 2.
-  EXPECT_GE(spread, name == "slowmotiondream_en_band" ? 1.5 : 2.0) << name;
+  // retrain: the generator opens ~0.08 rad on the band's figure in the intro and the live-voice gate
+  // let half of it through. The voice detector's spans now bound the jaw stage (7.41; fishin 2.74 ->
+  // 4.91), so every recording is held to the issue-19 bar again.
+  EXPECT_GE(spread, 2.0) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(DevelopmentSet, RealBandJaw,
-                         ::testing::Values("fishin_en_band", "slowmotiondream_en_band", "vocadito01_vibeace_tl_band"),
+                         ::testing::Values("fishin_en_band", "slowmotiondream_en_band", "vocadito01_vibeace_tl_band",
+                                           "nitsong070_007_country_ja_band"),
                          [](const auto& info) { return std::string(info.param); });
 
 }  // namespace

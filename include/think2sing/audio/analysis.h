@@ -85,6 +85,9 @@ struct Analysis {
   std::vector<float> voice_probability;
   std::vector<Phrase> voice_activity;
   std::string voice_detector;
+  // A band plays (singing_evidence's accompaniment >= 0.5): then the phrases, and the jaw stage's
+  // sung stretches (motion/jaw-voicing.h), are kept inside voice_activity.
+  bool accompanied = false;
   std::vector<HopFeature> hops;      // 10 ms detector outputs
   FrameFeatures frames;              // at options.fps
   // The vocal estimate's features when `frames` are the mix's and voice_features was asked for;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "think2sing/audio/frame-features.h"
+#include "think2sing/audio/vocal-activity.h"
 #include "think2sing/core/progress.h"
 #include "think2sing/model/model-config.h"
 #include "think2sing/motion/articulation.h"
@@ -67,6 +68,10 @@ struct GenerateOptions {
   // estimate), for the jaw stage's live-voice gate; null = none (the stage as for a level voice).
   // Not owned: it must outlive generate().
   const FrameFeatures* voice = nullptr;
+  // Under a band, where the singing-voice detector hears the voice (Analysis::voice_activity when
+  // Analysis::accompanied): the jaw stage keeps the jaw shut outside these spans; null = not bounded.
+  // Not owned: it must outlive generate().
+  const std::vector<Phrase>* voice_spans = nullptr;
   // The song's beats (seconds, the mix's beat tracker: Analysis::beats): an arch-3 model reads
   // their phase (model/model-inputs.h); empty = no pulse (those channels zero). Earlier models ignore it.
   std::vector<double> beats = {};

@@ -18,10 +18,15 @@
 // A level-pitched voice (Festival, a hard pitch correction) gets the stage without either
 // (live weight 0; in between the two are mixed linearly), so the synthetic corpus's songs are
 // treated exactly as before. docs/MODEL.md ("The jaw under a band") has the figures.
+//
+// Under a band the singing-voice detector's spans (audio/voice-detector.h, Analysis::voice_activity),
+// when given, also bound both envelopes: outside them the jaw is shut, whatever the band's loudness
+// and pitch, and it opens and closes at their edges with the envelopes' attack and release.
 #include <vector>
 
 #include "think2sing/audio/frame-features.h"
 #include "think2sing/audio/live-voice.h"
+#include "think2sing/audio/vocal-activity.h"
 #include "think2sing/motion/motion-file.h"
 
 namespace t2s {
@@ -43,6 +48,7 @@ struct JawVoicingConfig {
   double syllable_window_s = 0.3;     // ... taken over +- this
   double syllable_release_s = 0.06;   // the floor's modulation closes this fast (opens at attack_s)
   double moving_full = 0.5;           // a pitch-moving share this high opens the gate fully
+  double voice_span_pad_s = 0.05;     // the detector's spans widened by this at each edge
   LiveVoiceConfig live;
 };
 
@@ -55,10 +61,11 @@ struct JawVoicing {
 };
 
 // `features` are what the model hears (the mix, a stem, or the vocal estimate); `voice`, when not
-// null, the voice's own features on the same frames (UserError when the lengths differ). Depends on
-// the whole song only through loudness percentiles and the voice's liveliness.
+// null, the voice's own features on the same frames (UserError when the lengths differ);
+// `voice_spans`, when not null, where the detector hears the voice sing (seconds, sorted). Depends
+// on the whole song only through loudness percentiles and the voice's liveliness.
 JawVoicing jaw_voicing(const FrameFeatures& features, const FrameFeatures* voice = nullptr,
-                       const JawVoicingConfig& config = {});
+                       const std::vector<Phrase>* voice_spans = nullptr, const JawVoicingConfig& config = {});
 
 // jaw opening (axis-angle x, radians, positive = open) <- loud * max(opening, floor * mean_opening);
 // the other two jaw axes are scaled by `loud`. The envelopes have one value per motion frame
