@@ -79,17 +79,22 @@ std::vector<float> syllable_dynamics(const FrameFeatures& voice, const JawVoicin
   smooth(m, voice.fps, config.attack_s, config.syllable_release_s, 1.0);
   return m;
 }
-// [T] in [0, 1]: 1 inside the (padded) spans, 0 outside, smoothed like the envelopes.
+// [T] in [0, 1]: 1 inside the (padded) spans, or from the first one's start to the last one's end
+// (config.voice_spans_edges_only), 0 elsewhere; smoothed like the envelopes.
 std::vector<float> span_gate(const std::vector<Phrase>& spans, std::size_t frames, double fps,
                              const JawVoicingConfig& config) {
   if (fps <= 0) fps = kDefaultMotionFps;
   std::vector<float> g(frames, 0.0f);
-  for (const Phrase& p : spans) {
-    const auto first = static_cast<std::ptrdiff_t>(std::ceil((p.start - config.voice_span_pad_s) * fps));
-    const auto last = static_cast<std::ptrdiff_t>(std::floor((p.end + config.voice_span_pad_s) * fps));
+  const auto open = [&](double start, double end) {
+    const auto first = static_cast<std::ptrdiff_t>(std::ceil((start - config.voice_span_pad_s) * fps));
+    const auto last = static_cast<std::ptrdiff_t>(std::floor((end + config.voice_span_pad_s) * fps));
     for (std::ptrdiff_t k = std::max<std::ptrdiff_t>(first, 0); k <= last && k < static_cast<std::ptrdiff_t>(frames); ++k)
       g[static_cast<std::size_t>(k)] = 1.0f;
-  }
+  };
+  if (config.voice_spans_edges_only && !spans.empty())
+    open(spans.front().start, spans.back().end);
+  else
+    for (const Phrase& p : spans) open(p.start, p.end);
   smooth(g, fps, config.attack_s, config.release_s, 1.0);
   return g;
 }

@@ -140,23 +140,32 @@ TEST(JawVoicing, ALevelVoiceGetsTheStageAsWithoutItsFeatures) {
   EXPECT_THROW(jaw_voicing(song, &shorter), UserError);
 }
 
-TEST(JawVoicing, TheDetectorsSpansShutTheJawOutsideThemWithTheVoiceFeaturesOrWithout) {
+TEST(JawVoicing, TheDetectorsSpansShutTheJawBeforeTheFirstAndAfterTheLast) {
   // a band plays level notes throughout and is as loud as the voice: only the detector tells them apart
   const FrameFeatures song = under_a_band(true, -20.0f), voice = under_a_band(false, -40.0f);
-  const std::vector<Phrase> spans = {{3.0, 7.0}};
+  const std::vector<Phrase> spans = {{3.0, 4.0}, {6.0, 7.0}};  // a gap the detector missed: 4-6 s
+  JawVoicingConfig inside_only;
+  inside_only.voice_spans_edges_only = false;
   for (const FrameFeatures* v : {static_cast<const FrameFeatures*>(nullptr), &voice}) {
-    const JawVoicing free = jaw_voicing(song, v), bounded = jaw_voicing(song, v, &spans);
+    const JawVoicing free = jaw_voicing(song, v), edges = jaw_voicing(song, v, &spans),
+                     inside = jaw_voicing(song, v, &spans, inside_only);
     for (std::size_t k = 0; k < 300; ++k) {
-      EXPECT_LE(bounded.loud[k], free.loud[k] + 1e-6f) << k;
-      EXPECT_LE(bounded.floor[k], free.floor[k] + 1e-6f) << k;
+      EXPECT_LE(edges.loud[k], free.loud[k] + 1e-6f) << k;
+      EXPECT_LE(edges.floor[k], free.floor[k] + 1e-6f) << k;
+      EXPECT_LE(inside.loud[k], edges.loud[k] + 1e-6f) << k;
     }
-    // shut well outside the span (the release's tail is under 1 % after 0.6 s) ...
-    for (std::size_t k : {0, 30, 60, 230, 260, 299}) EXPECT_LT(bounded.loud[k] + bounded.floor[k], 0.01f) << k;
-    // ... and as without the spans well inside it
+    // shut well before the first span and after the last (the release's tail is under 1 % after 0.6 s) ...
+    for (std::size_t k : {0, 30, 60, 230, 260, 299}) {
+      EXPECT_LT(edges.loud[k] + edges.floor[k], 0.01f) << k;
+      EXPECT_LT(inside.loud[k] + inside.floor[k], 0.01f) << k;
+    }
+    // ... as without the spans between them, the missed gap included; inside_only shuts the gap too
     for (std::size_t k = 110; k < 190; ++k) {
-      EXPECT_NEAR(bounded.loud[k], free.loud[k], 1e-3f) << k;
-      EXPECT_NEAR(bounded.floor[k], free.floor[k], 1e-3f) << k;
+      EXPECT_NEAR(edges.loud[k], free.loud[k], 1e-3f) << k;
+      EXPECT_NEAR(edges.floor[k], free.floor[k], 1e-3f) << k;
     }
+    EXPECT_LT(inside.loud[150], 0.01f);
+    EXPECT_GT(free.loud[150], 0.5f);
   }
   // no spans at all (the detector heard no voice): the jaw never opens
   const std::vector<Phrase> none;

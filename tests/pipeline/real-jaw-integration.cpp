@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "think2sing/audio/voice-detector.h"
+#include "think2sing/io/wav-file.h"
 #include "think2sing/motion/motion-file.h"
 #include "test-support.h"
 
@@ -95,9 +97,8 @@ TEST_P(RealBandJaw, TheMouthDoesNotSingAlongWithTheBand) {
   std::printf("%s: jaw opening sung / instrumental %.2f, std sung / instrumental %.2f\n", name.c_str(), opening, spread);
   EXPECT_GE(opening, 4.0) << name;
   // slowmotiondream (no lyrics: the audio-only mouth) fell from 5.45 to 1.94 with the thirteenth
-  // retrain: the generator opens ~0.08 rad on the band's figure in the intro and the live-voice gate
-  // let half of it through. The voice detector's spans now bound the jaw stage (7.41; fishin 2.74 ->
-  // 4.91), so every recording is held to the issue-19 bar again.
+  // retrain and was held to 1.5 for a while; with the voice detector in the analysis (issue 38) it
+  // is 2.34, 2.30 with the detector's bound on the jaw stage (docs/MODEL.md, "The jaw under a band").
   EXPECT_GE(spread, 2.0) << name;
 }
 
@@ -105,6 +106,29 @@ INSTANTIATE_TEST_SUITE_P(DevelopmentSet, RealBandJaw,
                          ::testing::Values("fishin_en_band", "slowmotiondream_en_band", "vocadito01_vibeace_tl_band",
                                            "nitsong070_007_country_ja_band"),
                          [](const auto& info) { return std::string(info.param); });
+
+// Issue 38: a band alone gets a shut mouth. The first 10.5 s of fishin_en_band are its instrumental
+// intro (the voice enters at 11.1 s; the detector never heard this recording in training). Before
+// the detector's spans bounded the jaw stage the live-voice gate let the generator's jaw open on 76 %
+// of these frames (mean 0.046 rad).
+TEST(RealBandJaw, AnInstrumentalKeepsTheMouthShut) {
+  if (!find_voice_detector()) GTEST_SKIP() << "no voice detector installed";
+  MonoAudio intro = read_mono_audio(kReal / "fishin_en_band.flac");
+  intro.samples.resize(static_cast<std::size_t>(10.5 * intro.sample_rate));
+  const fs::path dir = test::scratch_dir("real-jaw-instrumental"), wav = dir / "fishin-intro.wav";
+  write_wav(wav, intro.samples, intro.sample_rate);
+  const auto r = test::run_think2sing("-q --threads 1 animate '" + wav.string() + "' --seed 0 --no-video -o '" +
+                                      (dir / "run").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json analysis = json::parse(test::read_file(dir / "run" / "analysis.json"));
+  EXPECT_TRUE(analysis["accompanied"].get<bool>());
+  EXPECT_TRUE(analysis["voice_activity"].empty()) << analysis["voice_activity"].dump();
+  const MotionSequence m = read_motion(dir / "run" / "motion.npz");
+  ASSERT_GT(m.frames(), 300u);
+  double widest = 0.0;
+  for (std::size_t k = 0; k < m.frames(); ++k) widest = std::max(widest, std::abs(static_cast<double>(m.jaw_pose[k * 3])));
+  EXPECT_LT(widest, 1e-3);
+}
 
 }  // namespace
 }  // namespace t2s

@@ -20,8 +20,11 @@
 // treated exactly as before. docs/MODEL.md ("The jaw under a band") has the figures.
 //
 // Under a band the singing-voice detector's spans (audio/voice-detector.h, Analysis::voice_activity),
-// when given, also bound both envelopes: outside them the jaw is shut, whatever the band's loudness
-// and pitch, and it opens and closes at their edges with the envelopes' attack and release.
+// when given, also bound both envelopes: before the first span and after the last one (an
+// instrumental intro and outro; all of a song in which the detector hears no voice) the jaw is shut,
+// whatever the band's loudness and pitch, opening and closing with the envelopes' attack and release.
+// Between spans the stage is as without them: the detector misses real voices there (a miss shut
+// slowmotiondream's singing, docs/MODEL.md "The jaw under a band: the detector's spans").
 #include <vector>
 
 #include "think2sing/audio/frame-features.h"
@@ -49,6 +52,8 @@ struct JawVoicingConfig {
   double syllable_release_s = 0.06;   // the floor's modulation closes this fast (opens at attack_s)
   double moving_full = 0.5;           // a pitch-moving share this high opens the gate fully
   double voice_span_pad_s = 0.05;     // the detector's spans widened by this at each edge
+  bool voice_spans_edges_only = true;  // shut only before the first span and after the last one
+                                       // (false: outside every span; measured, not the default)
   LiveVoiceConfig live;
 };
 
