@@ -14,6 +14,7 @@
 #include "think2sing/head/arkit-weights.h"
 #include "think2sing/io/json-integer.h"
 #include "think2sing/io/text-file.h"
+#include "rig-geometry.h"
 
 namespace t2s {
 namespace {
@@ -44,10 +45,7 @@ constexpr float kAlbedo[kNumHeadParts][3] = {
     {0.42f, 0.18f, 0.16f},  // eye socket (the pink inside of the lids)
 };
 
-double smoothstep(double e0, double e1, double x) {
-  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-  return t * t * (3.0 - 2.0 * t);
-}
+using rig::smoothstep;
 
 class Reader {
  public:
@@ -130,13 +128,9 @@ Eigen::Vector3d vertex(const LinearHeadModelData& d, std::size_t i) {
 // Regressor row putting `target` at a fixed affine combination of four vertices no expression moves.
 void regress(const LinearHeadModelData& d, const std::array<std::size_t, 4>& ids, const Eigen::Vector3d& target,
              float* row) {
-  Eigen::Matrix4d a;
-  for (int k = 0; k < 4; ++k) {
-    a.block<3, 1>(0, k) = vertex(d, ids[static_cast<std::size_t>(k)]);
-    a(3, k) = 1.0;
-  }
-  const Eigen::Vector4d w = a.fullPivLu().solve(Eigen::Vector4d(target.x(), target.y(), target.z(), 1.0));
-  for (int k = 0; k < 4; ++k) row[ids[static_cast<std::size_t>(k)]] += static_cast<float>(w[k]);
+  std::array<Eigen::Vector3d, 4> points;
+  for (std::size_t k = 0; k < 4; ++k) points[k] = vertex(d, ids[k]);
+  rig::regress_joint(points, ids, target, row);
 }
 
 void make_skinning(LinearHeadModelData& d, const std::vector<HeadPart>& parts, const std::vector<char>& moved) {
