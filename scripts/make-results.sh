@@ -24,7 +24,7 @@ if [ ! -f "$work/corpus/corpus.done" ]; then
 fi
 [ -f "$work/data/index.sqlite" ] || "$bin" dataset build "$work/corpus" -o "$work/data" --features-from mix
 eval_start=$(date +%s)
-"$bin" eval "$work/data" --baselines all --oracle --max-clips "$clips" -o "$work/results" > /dev/null
+"$bin" eval "$work/data" --baselines all --oracle --max-clips "$clips" --write-motion -o "$work/results" > /dev/null
 eval_seconds=$(( $(date +%s) - eval_start ))
 # mean ± sd over sampling seeds, and the guidance sweep (adherence against FID_fm and Freeze), GT subtitles only
 # shellcheck disable=SC2086
@@ -46,6 +46,19 @@ done
   echo "Without it (\`--voice-detector none\`: voicing and energy alone):"
   echo
   /usr/bin/python3 "$root/scripts/band-alignment.py" "$bin" --voice-detector none
+  echo
+  echo "## Intensity words: the height step (issue 39: \`scripts/intensity-steps.py\`)"
+  echo
+  echo "The mean of each kind's ARKit channels over the span of every GT subtitle that asks *slightly* or *strongly*"
+  echo "(brow raise: browInnerUp + browOuterUp; lower: browDown; smile: mouthSmile; frown: mouthFrown), in the"
+  echo "generated motion (Think2Sing, GT subtitles, seed 0) and the captured one:"
+  echo
+  /usr/bin/python3 "$root/scripts/intensity-steps.py" synthetic "$work/data" "$work/results"
+  echo
+  echo "Real recordings: one block of the voice (6 s; a brow raise 2 s, the corpus's raises last 1.1 s) edited each"
+  echo "way through \`animate --subtitles\` (seed 0):"
+  echo
+  /usr/bin/python3 "$root/scripts/intensity-steps.py" real "$bin" "$work/intensity-steps"
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 echo "make-results: wrote $out in $(( $(date +%s) - start )) s" >&2

@@ -26,21 +26,23 @@ const fs::path kSong = fs::path(T2S_SOURCE_DIR) / "tests" / "data" / "real" / "f
 constexpr double kBlockStart = 12.0, kBlockEnd = 18.0;  // seconds: the edited block, where the voice sings
 constexpr double kWindowSeconds = 4.0;                 // the default model's window (120 frames at 30 fps)
 
-// Motion of the song with one subtitle "REGION: DESCRIPTION" over the block, made once per edit.
-const MotionSequence& animated(const std::string& subtitle) {
+// Motion of the song with one subtitle "REGION: DESCRIPTION" over [start, end) s (default the
+// block), made once per edit.
+const MotionSequence& animated(const std::string& subtitle, int start = static_cast<int>(kBlockStart),
+                               int end = static_cast<int>(kBlockEnd)) {
   static std::map<std::string, MotionSequence> cache;
-  if (auto it = cache.find(subtitle); it != cache.end()) return it->second;
+  const std::string key = subtitle + "@" + std::to_string(start) + "-" + std::to_string(end);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
   // One scratch folder per test and edit: ctest runs the tests of this file as parallel processes.
   const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const fs::path dir = test::scratch_dir(std::string("subtitle-control/") + info->name() + "-" + std::to_string(cache.size()));
   char srt[256];
-  std::snprintf(srt, sizeof srt, "1\n00:00:%02d,000 --> 00:00:%02d,000\n%s\n", static_cast<int>(kBlockStart),
-                static_cast<int>(kBlockEnd), subtitle.c_str());
+  std::snprintf(srt, sizeof srt, "1\n00:00:%02d,000 --> 00:00:%02d,000\n%s\n", start, end, subtitle.c_str());
   test::write_file(dir / "edit.srt", srt);
   const auto r = test::run_think2sing("-q animate '" + kSong.string() + "' --subtitles '" + (dir / "edit.srt").string() +
                                       "' --seed 0 --no-video -o '" + (dir / "out").string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  return cache.emplace(subtitle, r.exit_code == 0 ? read_motion(dir / "out" / "motion.npz") : MotionSequence{}).first->second;
+  return cache.emplace(key, r.exit_code == 0 ? read_motion(dir / "out" / "motion.npz") : MotionSequence{}).first->second;
 }
 
 // Mean over frames [a, b) s of the mean of the named expression coefficients (e.g. both mouthSmile
@@ -68,10 +70,11 @@ double block_mean(const MotionSequence& m, std::initializer_list<const char*> na
   return n ? sum / static_cast<double>(n) : 0.0;
 }
 
-double difference(const char* a, const char* b, std::initializer_list<const char*> names, int axis = -1) {
-  const double d = block_mean(animated(a), names, kBlockStart, kBlockEnd, axis) -
-                   block_mean(animated(b), names, kBlockStart, kBlockEnd, axis);
-  std::printf("'%s' - '%s': %.3f\n", a, b, d);
+double difference(const char* a, const char* b, std::initializer_list<const char*> names, int axis = -1,
+                  int start = static_cast<int>(kBlockStart), int end = static_cast<int>(kBlockEnd)) {
+  const double d = block_mean(animated(a, start, end), names, start, end, axis) -
+                   block_mean(animated(b, start, end), names, start, end, axis);
+  std::printf("'%s' - '%s' (%d-%d s): %.3f\n", a, b, start, end, d);
   return d;
 }
 
@@ -82,6 +85,20 @@ TEST(SubtitleControl, EachEditMovesItsRegionTheWayItAsks) {
   EXPECT_GE(difference("eyebrows: raise strongly", "eyebrows: lower strongly", {"browInnerUp"}), 0.30);
   EXPECT_GE(difference("eyes: The eyes close.", "eyes: The eyes widen.", {"eyeBlinkLeft", "eyeBlinkRight"}), 0.50);
   EXPECT_GE(difference("neck: The head turns left", "neck: The head turns right", {}, /*yaw*/ 1), 10.0);
+}
+
+// Issue 39 item 4: strongly - slightly is a step in every kind that takes an intensity word. The
+// measured steps (scripts/intensity-steps.py real; docs/RESULTS.md "Intensity words: the height
+// step") on this recording: smile 0.447, frown 0.366, brows lower 0.188, brows raise 0.195 over 2 s
+// (a brow raise's subtitles in the corpus last 1.1 s, median; over the 6 s block 0.108).
+TEST(SubtitleControl, StronglyIsAStepAboveSlightlyInEveryKind) {
+  ASSERT_TRUE(fs::exists(kSong)) << kSong;
+  EXPECT_GE(difference("mouth: smile strongly", "mouth: smile slightly", {"mouthSmileLeft", "mouthSmileRight"}), 0.30);
+  EXPECT_GE(difference("mouth: frown strongly", "mouth: frown slightly", {"mouthFrownLeft", "mouthFrownRight"}), 0.25);
+  EXPECT_GE(difference("eyebrows: lower strongly", "eyebrows: lower slightly", {"browDownLeft", "browDownRight"}), 0.12);
+  EXPECT_GE(difference("eyebrows: raise strongly", "eyebrows: raise slightly",
+                       {"browInnerUp", "browOuterUpLeft", "browOuterUpRight"}, -1, 12, 14),
+            0.12);
 }
 
 // Frames more than one window from the edited block are the same whatever the edit asks.
