@@ -222,7 +222,32 @@ void make_regions(LinearHeadModelData& d, const std::vector<HeadPart>& parts, co
   }
 }
 
-void make_colors(LinearHeadModelData& d, const std::vector<HeadPart>& parts) {
+// The scan has no eyebrows (its albedo is one skin tone), so brow motion would show only as a
+// faint fold of the forehead: each brow is painted on the skin as a band under its five iBUG
+// landmarks (17-21, 22-26, which the kit places on the brow's upper edge), thicker medially,
+// fading at both ends. In [0, 1]: how much of vertex `p` is brow hair.
+constexpr double kBrowAbove = 0.005;  // the hair's upper edge above the landmarks' line, metres
+double eyebrow_weight(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& brow_line) {
+  // brow_line: the subject's left brow (+x), medial to lateral; the right brow is its mirror
+  const double ax = std::abs(p.x());
+  const double inner = brow_line.front().x(), outer = brow_line.back().x();
+  if (p.z() < brow_line.back().z() - 0.01 || ax < inner - 0.004 || ax > outer + 0.004) return 0.0;
+  std::size_t k = 1;
+  while (k + 1 < brow_line.size() && brow_line[k].x() < ax) ++k;
+  const Eigen::Vector3d &a = brow_line[k - 1], &b = brow_line[k];
+  const double t = std::clamp((ax - a.x()) / (b.x() - a.x()), 0.0, 1.0);
+  const double top = a.y() + t * (b.y() - a.y());
+  const double along = std::clamp((ax - inner) / (outer - inner), 0.0, 1.0);
+  const double height = 0.0085 - 0.0045 * smoothstep(0.1, 1.0, along);  // 8.5 mm medially, 4 mm at the tail
+  const double below = top + kBrowAbove - p.y();  // from the brow's upper edge down
+  const double band = smoothstep(-0.0008, 0.0006, below) * (1.0 - smoothstep(height - 0.0015, height + 0.0005, below));
+  return band * smoothstep(inner - 0.004, inner + 0.002, ax) * (1.0 - smoothstep(outer - 0.004, outer + 0.003, ax));
+}
+
+void make_colors(LinearHeadModelData& d, const std::vector<HeadPart>& parts, const std::vector<std::size_t>& lm) {
+  constexpr float kBrowHair[3] = {0.075f, 0.05f, 0.038f};
+  std::vector<Eigen::Vector3d> brow_line;  // landmarks 22-26: the left brow, medial to lateral
+  for (int k = 22; k <= 26; ++k) brow_line.push_back(vertex(d, lm[static_cast<std::size_t>(k)]));
   // The mouth's inside darkens with depth, over 4 cm behind the front teeth (a stand-in for the
   // occlusion a rasterizer without shadows cannot give).
   double front = -1e9;
@@ -238,8 +263,10 @@ void make_colors(LinearHeadModelData& d, const std::vector<HeadPart>& parts) {
       const double floor = p == HeadPart::kTeeth ? 0.5 : 0.15;  // enamel stays light
       shade = floor + (1.0 - floor) * smoothstep(front - 0.04, front, d.v_template[i * 3 + 2]);
     }
+    const double brow = p == HeadPart::kSkin ? 0.92 * eyebrow_weight(vertex(d, i), brow_line) : 0.0;
     for (int k = 0; k < 3; ++k) {
-      d.vertex_colors[i * 3 + k] = static_cast<float>(kAlbedo[static_cast<std::size_t>(p)][k] * shade);
+      const double albedo = (1.0 - brow) * kAlbedo[static_cast<std::size_t>(p)][k] + brow * kBrowHair[k];
+      d.vertex_colors[i * 3 + k] = static_cast<float>(albedo * shade);
     }
   }
 }
@@ -356,7 +383,7 @@ HeadFile read_head_file(const std::filesystem::path& path) {
   }
   make_skinning(d, out.parts, moved);
   make_regions(d, out.parts, lm);
-  make_colors(d, out.parts);
+  make_colors(d, out.parts, lm);
   return out;
 }
 

@@ -86,6 +86,36 @@ TEST(IctHead, JawOpenOpensTheLipsAndTheNeckTurnsTheHeadRigidly) {
   EXPECT_GT(std::abs(c[30 * 3] - a[30 * 3]), 0.02f) << "the nose tip moves sideways when the head turns";
 }
 
+// The scan has no eyebrows of its own; they are painted on its skin (ict-head.cpp) so that brow
+// motion shows: dark vertices over each eye, under the brow landmarks' line, on both sides alike,
+// and carried up by a brow raise.
+TEST(IctHead, PaintedBrowsSitOverTheEyesAndRiseWithABrowRaise) {
+  const auto& colors = ict().vertex_colors();
+  const auto& parts = ict_head_parts();
+  std::vector<float> lm(kNumLandmarks * 3);
+  ict().landmarks68(ict().template_vertices().data(), lm.data());
+  const float brow_y = lm[24 * 3 + 1], eye_y = lm[44 * 3 + 1];  // mid-brow, the upper lid over the pupil
+  const auto& v = ict().template_vertices();
+  std::vector<std::size_t> brow;
+  int left = 0, right = 0;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i] != HeadPart::kSkin || colors[i * 3] > 0.3f) continue;  // skin is 0.66 in red
+    if (v[i * 3 + 2] < 0.03f) continue;                                 // the face, not the ears or scalp
+    brow.push_back(i);
+    EXPECT_GT(v[i * 3 + 1], eye_y + 0.008f) << "vertex " << i << " is above the eye";
+    EXPECT_LT(v[i * 3 + 1], brow_y + 0.012f) << "vertex " << i << " is at the brow";
+    EXPECT_LT(std::abs(v[i * 3]), 0.066f);
+    (v[i * 3] > 0 ? left : right) += 1;
+  }
+  ASSERT_GT(brow.size(), 60u);  // 98 at 2026-12-25
+  EXPECT_LT(std::abs(left - right), static_cast<int>(brow.size()) / 10) << left << " / " << right;
+  const auto rest = pose_vertices(HeadPose{});
+  const auto raised = pose_vertices(HeadPose{}, {{"browInnerUp", 1.0f}, {"browOuterUpLeft", 1.0f}, {"browOuterUpRight", 1.0f}});
+  double rise = 0.0;
+  for (std::size_t i : brow) rise += raised[i * 3 + 1] - rest[i * 3 + 1];
+  EXPECT_GT(rise / static_cast<double>(brow.size()), 0.002) << "the painted brows rise with the skin";
+}
+
 TEST(IctHead, AMotionMadeForTheBuiltInHeadDrivesItByName) {
   const auto builtin = make_builtin_head();
   MotionSequence m = MotionSequence::zeros(3, builtin->num_expressions(), 30.0f, std::string(kBuiltinHeadId));
