@@ -436,15 +436,32 @@ std::string avatar_summary(const AvatarReport& r, const fs::path& avatar) {
   return line;
 }
 
-AvatarReport inspect_avatar(const fs::path& avatar) { return Avatar(avatar).report(); }
+struct AvatarFile::Impl {
+  fs::path path;
+  Avatar avatar;
+};
+
+AvatarFile::AvatarFile(const fs::path& avatar) : impl_(std::make_unique<Impl>(Impl{avatar, Avatar(avatar)})) {}
+AvatarFile::~AvatarFile() = default;
+AvatarFile::AvatarFile(AvatarFile&&) noexcept = default;
+AvatarFile& AvatarFile::operator=(AvatarFile&&) noexcept = default;
+
+const fs::path& AvatarFile::path() const { return impl_->path; }
+
+AvatarReport AvatarFile::report() const { return impl_->avatar.report(); }
+
+AvatarReport AvatarFile::write_driven(const fs::path& out, const MotionSequence& motion, const HeadModel& made_for) && {
+  AvatarReport r = impl_->avatar.report();
+  impl_->avatar.write(out, motion, made_for);
+  r.frames = motion.frames();
+  return r;
+}
+
+AvatarReport inspect_avatar(const fs::path& avatar) { return AvatarFile(avatar).report(); }
 
 AvatarReport write_driven_avatar(const fs::path& avatar, const fs::path& out, const MotionSequence& motion,
                                  const HeadModel& made_for) {
-  Avatar a(avatar);
-  AvatarReport r = a.report();
-  a.write(out, motion, made_for);
-  r.frames = motion.frames();
-  return r;
+  return AvatarFile(avatar).write_driven(out, motion, made_for);
 }
 
 }  // namespace t2s

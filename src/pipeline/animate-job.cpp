@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include "think2sing/annotate/subtitle-validator.h"
 #include "think2sing/audio/analysis.h"
@@ -69,7 +71,8 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   const auto head = load_head_model(generator.head_model());
   // The head shown (head.glb, the preview): loaded now, so that a missing head file fails first.
   shown_head(head, r.head);
-  if (!r.avatar.empty()) inspect_avatar(r.avatar);  // a bad avatar fails before the long stages
+  std::optional<AvatarFile> avatar;  // read once: a bad avatar fails before the long stages
+  if (!r.avatar.empty()) avatar.emplace(r.avatar);
   std::vector<MotionSubtitle> edited;
   if (!r.subtitles.empty()) edited = load_motion_subtitles(r.subtitles);
   std::unique_ptr<AgraIndex> index;
@@ -143,8 +146,8 @@ AnimateResult run_animate(const AnimateRequest& r, const std::function<Progress(
   write_glb(r.output_dir / "head.glb", shown.motion, *shown.head);
   wrote(r.output_dir / "head.glb");
   nlohmann::json avatar_info = nullptr;
-  if (!r.avatar.empty()) {
-    const AvatarReport report = write_driven_avatar(r.avatar, r.output_dir / "avatar.glb", motion, *head);
+  if (avatar) {
+    const AvatarReport report = std::move(*avatar).write_driven(r.output_dir / "avatar.glb", motion, *head);
     log_info("{}", avatar_summary(report, r.avatar));
     wrote(r.output_dir / "avatar.glb");
     avatar_info = {{"file", r.avatar.string()}, {"channels", report.found_names()}, {"missing", report.missing_names()},

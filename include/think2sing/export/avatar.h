@@ -17,6 +17,7 @@
 // mesh's, data outside the file, and an avatar without one ARKit-named target.
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,25 @@ std::string avatar_summary(const AvatarReport& report, const std::filesystem::pa
 
 // What an avatar offers, without writing anything (the same checks).
 AvatarReport inspect_avatar(const std::filesystem::path& avatar);
+
+// An avatar read and checked once, driven later: `animate` opens it before its long stages (a bad
+// file fails first) and writes the driven copy at the end without reading the file again.
+class AvatarFile {
+ public:
+  explicit AvatarFile(const std::filesystem::path& avatar);  // InputError naming it (see above)
+  ~AvatarFile();
+  AvatarFile(AvatarFile&&) noexcept;
+  AvatarFile& operator=(AvatarFile&&) noexcept;
+
+  const std::filesystem::path& path() const;
+  AvatarReport report() const;
+  // Writes the driven copy to `out` atomically. Once: the animation is appended to this copy, so
+  // the object is used up (call on an rvalue: std::move(avatar).write_driven(...)).
+  AvatarReport write_driven(const std::filesystem::path& out, const MotionSequence& motion, const HeadModel& made_for) &&;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace t2s
