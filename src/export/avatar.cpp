@@ -437,16 +437,13 @@ std::string avatar_summary(const AvatarReport& r, const fs::path& avatar) {
 }
 
 struct AvatarFile::Impl {
-  fs::path path;
   Avatar avatar;
 };
 
-AvatarFile::AvatarFile(const fs::path& avatar) : impl_(std::make_unique<Impl>(Impl{avatar, Avatar(avatar)})) {}
+AvatarFile::AvatarFile(const fs::path& avatar) : impl_(std::make_unique<Impl>(Impl{Avatar(avatar)})) {}
 AvatarFile::~AvatarFile() = default;
 AvatarFile::AvatarFile(AvatarFile&&) noexcept = default;
 AvatarFile& AvatarFile::operator=(AvatarFile&&) noexcept = default;
-
-const fs::path& AvatarFile::path() const { return impl_->path; }
 
 AvatarReport AvatarFile::report() const { return impl_->avatar.report(); }
 

@@ -223,9 +223,10 @@ void make_regions(LinearHeadModelData& d, const std::vector<HeadPart>& parts, co
 }
 
 // The scan has no eyebrows (its albedo is one skin tone), so brow motion would show only as a
-// faint fold of the forehead: each brow is painted on the skin as a band under its five iBUG
-// landmarks (17-21, 22-26, which the kit places on the brow's upper edge), thicker medially,
-// fading at both ends. In [0, 1]: how much of vertex `p` is brow hair.
+// faint fold of the forehead: each brow is painted on the skin as a band along its five iBUG
+// landmarks (17-21, 22-26), its upper edge kBrowAbove over their line, thicker medially, fading at
+// both ends (the width and place chosen by looking at renders, docs/head-ict/). In [0, 1]: how much
+// of vertex `p` is brow hair.
 constexpr double kBrowAbove = 0.005;  // the hair's upper edge above the landmarks' line, metres
 double eyebrow_weight(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& brow_line) {
   // brow_line: the subject's left brow (+x), medial to lateral; the right brow is its mirror

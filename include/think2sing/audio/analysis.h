@@ -85,8 +85,9 @@ struct Analysis {
   std::vector<float> voice_probability;
   std::vector<Phrase> voice_activity;
   std::string voice_detector;
-  // A band plays (singing_evidence's accompaniment >= 0.5): then the phrases, and the jaw stage's
-  // sung stretches (motion/jaw-voicing.h), are kept inside voice_activity.
+  // A band plays (singing_evidence's accompaniment >= 0.5): then the phrases are kept inside
+  // voice_activity, and the jaw stage (motion/jaw-voicing.h) shuts the jaw before its first span
+  // and after its last.
   bool accompanied = false;
   std::vector<HopFeature> hops;      // 10 ms detector outputs
   FrameFeatures frames;              // at options.fps

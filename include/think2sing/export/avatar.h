@@ -57,7 +57,6 @@ class AvatarFile {
   AvatarFile(AvatarFile&&) noexcept;
   AvatarFile& operator=(AvatarFile&&) noexcept;
 
-  const std::filesystem::path& path() const;
   AvatarReport report() const;
   // Writes the driven copy to `out` atomically. Once: the animation is appended to this copy, so
   // the object is used up (call on an rvalue: std::move(avatar).write_driven(...)).

@@ -69,7 +69,8 @@ struct GenerateOptions {
   // Not owned: it must outlive generate().
   const FrameFeatures* voice = nullptr;
   // Under a band, where the singing-voice detector hears the voice (Analysis::voice_activity when
-  // Analysis::accompanied): the jaw stage keeps the jaw shut outside these spans; null = not bounded.
+  // Analysis::accompanied): the jaw stage keeps the jaw shut before the first of these spans and
+  // after the last (motion/jaw-voicing.h); null = not bounded.
   // Not owned: it must outlive generate().
   const std::vector<Phrase>* voice_spans = nullptr;
   // The song's beats (seconds, the mix's beat tracker: Analysis::beats): an arch-3 model reads
