@@ -10,7 +10,7 @@
 
 namespace t2s::builtin_head {
 
-// ARKit blendshapes: displacement fields on the neutral mesh, weight 1 = the full pose.
+// Displacement fields on the neutral mesh, weight 1 = the full pose.
 
 void HeadBuilder::make_blendshapes(LinearHeadModelData& d) const {
   const std::size_t nv = pos_.size();

@@ -8,7 +8,7 @@
 
 namespace t2s::builtin_head {
 
-// Landmarks (iBUG-68), snapped to vertices: the subject's right side is chosen, the left mirrored.
+// The subject's right side is chosen, the left mirrored.
 
 void HeadBuilder::make_landmarks(LinearHeadModelData& d) const {
   std::array<int, kNumLandmarks> vert{};

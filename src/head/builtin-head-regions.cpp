@@ -5,8 +5,6 @@
 
 namespace t2s::builtin_head {
 
-// Regions and colours, as functions of the neutral position.
-
 namespace {
 namespace zones {
 double lip_upper_border(double ax) {  // vermilion border above the stomion, with a Cupid's bow

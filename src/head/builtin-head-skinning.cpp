@@ -11,8 +11,8 @@ namespace t2s::builtin_head {
 // joints, eyes at the eyeball centres.
 
 namespace {
-const Vec kRootJoint(0.0, -0.190, -0.016);
-const Vec kNeckJoint(0.0, -0.062, -0.022);
+using rig::kNeckJoint;
+using rig::kRootJoint;
 const Vec kJawJoint(0.0, -0.006, -0.006);
 }  // namespace
 

@@ -25,10 +25,11 @@ constexpr std::uint64_t kMaxFileBytes = 256ull << 20;
 constexpr std::size_t kMaxVertices = 1u << 20;
 constexpr std::string_view kPartNames[kNumHeadParts] = {"skin",  "lips",   "mouth_socket", "gums_tongue", "teeth",
                                                          "sclera", "iris", "pupil",        "lashes",      "eye_socket"};
-// t2s-head-v1's joints (builtin-head.cpp); the ICT head is placed so that its eyes sit on that
-// head's eye joints, and the ICT jaw's pivot (fitted to jawOpen's lower teeth) lies 9 mm from it.
-const Eigen::Vector3d kRootJoint(0.0, -0.190, -0.016);
-const Eigen::Vector3d kNeckJoint(0.0, -0.062, -0.022);
+// t2s-head-v1's root and neck joints (rig-geometry.h); the ICT head is placed so that its eyes sit
+// on that head's eye joints, and the ICT jaw's pivot (fitted to jawOpen's lower teeth) lies 9 mm
+// from that head's jaw joint (builtin-head-skinning.cpp).
+using rig::kNeckJoint;
+using rig::kRootJoint;
 const Eigen::Vector3d kJawJoint(0.0, -0.0147, -0.0095);
 
 // Linear-RGB albedo of each part.

@@ -9,6 +9,11 @@
 
 namespace t2s::rig {
 
+// The root (global) joint at the base of the neck and the neck joint at the atlas, metres, in
+// t2s-head-v1's frame; the ICT head is placed in that frame and uses the same two.
+inline const Eigen::Vector3d kRootJoint(0.0, -0.190, -0.016);
+inline const Eigen::Vector3d kNeckJoint(0.0, -0.062, -0.022);
+
 // 0 below e0, 1 above e1, a cubic ramp between.
 inline double smoothstep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);

@@ -107,10 +107,9 @@ void bound_by_spans(JawVoicing& out, const std::vector<Phrase>& spans, double fp
     out.floor[k] *= g[k];
   }
 }
-}  // namespace
 
-JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const std::vector<Phrase>* voice_spans,
-                       const JawVoicingConfig& config) {
+// The envelopes from the audio features alone (jaw_voicing before the detector's bound).
+JawVoicing voice_envelopes(const FrameFeatures& f, const FrameFeatures* voice, const JawVoicingConfig& config) {
   const std::size_t T = f.frames();
   if (voice && voice->frames() != T)
     throw UserError("jaw voicing: the voice's features have " + std::to_string(voice->frames()) + " frames, the song's " +
@@ -126,7 +125,6 @@ JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const
   if (out.live <= 0.0) {
     out.loud = level.loud;
     for (std::size_t k = 0; k < T; ++k) out.floor[k] = static_cast<float>(config.open_fraction * level.sung[k]);
-    if (voice_spans) bound_by_spans(out, *voice_spans, f.fps, config);
     return out;
   }
   const Envelopes live = smoothed(raw, f.fps, config.live_release_s, config);
@@ -141,6 +139,13 @@ JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const
     out.floor[k] = static_cast<float>((1.0 - w) * config.open_fraction * level.sung[k] +
                                       w * config.live_open_fraction * live.sung[k] * g * syllables[k]);
   }
+  return out;
+}
+}  // namespace
+
+JawVoicing jaw_voicing(const FrameFeatures& f, const FrameFeatures* voice, const std::vector<Phrase>* voice_spans,
+                       const JawVoicingConfig& config) {
+  JawVoicing out = voice_envelopes(f, voice, config);
   if (voice_spans) bound_by_spans(out, *voice_spans, f.fps, config);
   return out;
 }
