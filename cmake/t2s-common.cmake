@@ -11,6 +11,8 @@ find_package(Eigen3 REQUIRED)
 # tinygltf (header only, Debian's libtinygltf-dev): checks the avatars export --avatar drives
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_package(SQLite3 REQUIRED)
+# meshoptimizer (Debian's libmeshoptimizer-dev): the preview's lighter display mesh of a scanned head
+find_package(meshoptimizer CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
@@ -25,7 +27,7 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavuti
 # What a library of torch-free stages links.
 set(T2S_DEPENDENCIES fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads
   PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::AUBIO PkgConfig::FFTW3F PkgConfig::RUBBERBAND Eigen3::Eigen SQLite::SQLite3
-  PkgConfig::HTTPLIB PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::ESPEAKNG)
+  PkgConfig::HTTPLIB PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::ESPEAKNG meshoptimizer::meshoptimizer)
 
 # The folders of src/ in pipeline order. Sources that need libtorch live in T2S_TORCH_STAGES and are
 # built into a separate library, so that the rest compiles fast (and can be sanitizer-built).

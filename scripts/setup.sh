@@ -25,6 +25,8 @@ PACKAGES=(
   libeigen3-dev zlib1g-dev
   # glTF avatars (export --avatar): tinygltf reads and checks them
   libtinygltf-dev
+  # the preview's lighter mesh of the scanned head (head/preview-mesh.h): meshoptimizer's simplifier
+  libmeshoptimizer-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-scipy ffmpeg
   # fuzzing (make fuzz: clang's libFuzzer and sanitizer runtimes)

@@ -14,6 +14,7 @@
 #include "think2sing/head/arkit-weights.h"
 #include "think2sing/io/json-integer.h"
 #include "think2sing/io/text-file.h"
+#include "preview-mesh.h"
 #include "rig-geometry.h"
 
 namespace t2s {
@@ -273,6 +274,46 @@ void make_colors(LinearHeadModelData& d, const std::vector<HeadPart>& parts, con
   }
 }
 
+// The preview's lighter faces (preview-mesh.h): the skin where no expression moves it by more than
+// 2 mm (scalp, neck, the back of the head) to a quarter, the skin that moves to half, the painted
+// brows as they are (their band is vertex colour, which a collapse would smear), the lashes as they
+// are (thin strips), the mouth's inside and the eyes' discs to a third. Shares chosen by looking at
+// the preview beside the full mesh (docs/RENDER.md).
+void make_preview_faces(LinearHeadModelData& d, const std::vector<HeadPart>& parts) {
+  constexpr float kMovingM = 0.002f;
+  enum Group { kStillSkin, kMovingSkin, kBrows, kFirstPart };
+  std::vector<float> keep = {0.25f, 0.5f, 1.0f};
+  for (std::size_t p = 0; p < kNumHeadParts; ++p) {
+    const auto part = static_cast<HeadPart>(p);
+    keep.push_back(part == HeadPart::kLashes ? 1.0f : part == HeadPart::kLips || part == HeadPart::kSclera ? 0.5f : 1.0f / 3.0f);
+  }
+  const std::size_t e = d.num_expression;
+  std::vector<char> moving(d.num_vertices, 0), brow(d.num_vertices, 0);
+  for (std::size_t i = 0; i < d.num_vertices; ++i) {
+    for (std::size_t k = 0; k < e && !moving[i]; ++k) {
+      double sq = 0.0;
+      for (std::size_t c = 0; c < 3; ++c) sq += std::pow(d.exprdirs[(i * 3 + c) * e + k], 2);
+      moving[i] = sq > kMovingM * kMovingM;
+    }
+    for (int c = 0; c < 3; ++c) {
+      brow[i] = brow[i] || std::abs(d.vertex_colors[i * 3 + c] - kAlbedo[static_cast<std::size_t>(HeadPart::kSkin)][c]) > 1e-4f;
+    }
+  }
+  std::vector<int> group(d.faces.size());
+  for (std::size_t f = 0; f < d.faces.size(); ++f) {
+    const auto& t = d.faces[f];
+    const auto first = static_cast<std::size_t>(t[0]);
+    if (parts[first] != HeadPart::kSkin) {
+      group[f] = kFirstPart + static_cast<int>(parts[first]);
+      continue;
+    }
+    bool any_brow = false, any_moving = false;
+    for (int i : t) any_brow = any_brow || brow[static_cast<std::size_t>(i)], any_moving = any_moving || moving[static_cast<std::size_t>(i)];
+    group[f] = any_brow ? kBrows : any_moving ? kMovingSkin : kStillSkin;
+  }
+  d.preview_faces = simplify_for_preview(d, group, keep, 0.0005f);
+}
+
 }  // namespace
 
 HeadFile read_head_file(const std::filesystem::path& path) {
@@ -386,6 +427,7 @@ HeadFile read_head_file(const std::filesystem::path& path) {
   make_skinning(d, out.parts, moved);
   make_regions(d, out.parts, lm);
   make_colors(d, out.parts, lm);
+  make_preview_faces(d, out.parts);
   return out;
 }
 

@@ -51,6 +51,9 @@ LinearHeadModel::LinearHeadModel(LinearHeadModelData data) : data_(std::move(dat
   for (const auto& f : d.faces) {
     for (int i : f) require(i >= 0 && static_cast<std::size_t>(i) < v, id, "face index out of range");
   }
+  for (const auto& f : d.preview_faces) {
+    for (int i : f) require(i >= 0 && static_cast<std::size_t>(i) < v, id, "preview face index out of range");
+  }
   for (const auto& r : d.regions) {
     for (int i : r) require(i >= 0 && static_cast<std::size_t>(i) < v, id, "region vertex out of range");
   }

@@ -136,7 +136,7 @@ void PreviewFrameRenderer::draw_head(const MotionSequence& motion, double time, 
   MeshView mesh;
   mesh.positions = vertices_.data();
   mesh.num_vertices = head_.num_vertices();
-  mesh.faces = &head_.faces();
+  mesh.faces = &head_.preview_faces();
   mesh.colors = colors_;
   mesh.cull_back_faces = true;
   rasterizer_.draw(mesh, camera_, lighting_);

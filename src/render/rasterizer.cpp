@@ -70,9 +70,8 @@ constexpr float kSpanSlack = 0.01f;
 
 struct ScreenVertex {
   float x, y;      // sample coordinates
-  float inv_z;     // 1 / camera depth (1 for orthographic), for perspective-correct weights
   float depth;     // camera depth
-  float nearness;  // the z-buffer's key, affine on the screen: inv_z, or -depth when orthographic
+  float nearness;  // the z-buffer's key, affine on the screen: 1 / depth, or -depth when orthographic
 };
 
 // Screen-space barycentric weights (w0, w1) of point (px, py) in face (a, b, c); w2 = 1 - w0 - w1.
@@ -98,7 +97,7 @@ struct Rasterizer::Scratch {
   std::vector<Vec3f> normals;                // [V]
   std::vector<ScreenVertex> screen;          // [V]
   std::vector<char> lit_needed;              // [V], a vertex of a face rasterized
-  std::vector<std::array<float, 6>> lit;     // [V], irradiance rgb, sheen rgb
+  std::vector<Vec3f> shaded;                 // [V], linear colour: albedo x light + sheen
   std::vector<float> inv_areas;              // [F], 1 / screen area of the faces rasterized
 };
 
@@ -177,8 +176,7 @@ void Rasterizer::draw(const MeshView& mesh, const Camera& camera, const Lighting
     const Vec3f d = sub({p[i * 3], p[i * 3 + 1], p[i * 3 + 2]}, camera.eye);
     const float cx = dot(d, right), cy = dot(d, up), cz = dot(d, fwd);
     const float s = ortho ? focal : focal / std::max(cz, 1e-4f);
-    const float inv_z = ortho ? 1.0f : 1.0f / std::max(cz, 1e-4f);
-    sv[i] = {0.5f * w_ + cx * s, 0.5f * h_ - cy * s, inv_z, cz, ortho ? -cz : inv_z};
+    sv[i] = {0.5f * w_ + cx * s, 0.5f * h_ - cy * s, cz, ortho ? -cz : 1.0f / std::max(cz, 1e-4f)};
   }
 
   // Pass 1, visibility: the nearest face of each sample. Nearness is affine on the screen, so the
@@ -269,53 +267,49 @@ void Rasterizer::draw(const MeshView& mesh, const Camera& camera, const Lighting
     return result;
   };
 
-  // Light at each vertex of the faces drawn (Lambert + Blinn-Phong per light, two-sided: a normal
-  // turned away from the camera is flipped, so inner surfaces such as the mouth's are lit): the
-  // irradiance that multiplies the albedo, and the sheen added to it. A sample interpolates both,
-  // and the albedo; at the head's vertex density (a few pixels apart) this matches lighting
-  // every sample (41-45 dB PSNR against it on the head gallery).
+  // The colour at each vertex of the faces drawn: albedo x light (Lambert + Blinn-Phong per light,
+  // two-sided: a normal turned away from the camera is flipped, so inner surfaces such as the
+  // mouth's are lit) + sheen. A sample interpolates the vertices' colours; at the head's vertex
+  // density (a few pixels apart) this matches lighting every sample (41-45 dB PSNR against it on
+  // the head gallery).
   std::vector<Vec3f> light_dirs, halfway;
   for (const auto& l : lighting.lights) {
     light_dirs.push_back(normalized(l.direction));
     halfway.push_back(normalized(sub(light_dirs.back(), fwd)));
   }
-  std::vector<std::array<float, 6>>& lit = scratch_->lit;
-  lit.resize(nv);
+  std::vector<Vec3f>& shaded = scratch_->shaded;
+  shaded.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) {
     if (!lit_needed[i]) continue;
     Vec3f n = normals[i];
     if (dot(n, fwd) > 0.0f) n = {-n[0], -n[1], -n[2]};
-    std::array<float, 6>& out = lit[i];
-    for (int k = 0; k < 3; ++k) out[k] = lighting.ambient[k], out[3 + k] = 0.0f;
+    Vec3f light = lighting.ambient, shine{0.0f, 0.0f, 0.0f};
     for (std::size_t l = 0; l < light_dirs.size(); ++l) {
       const float diffuse = std::max(0.0f, dot(n, light_dirs[l]));
       const float h = dot(n, halfway[l]);
       const float spec = diffuse > 0.0f && h > 0.0f ? lighting.specular * sheen(h) : 0.0f;
       for (int k = 0; k < 3; ++k) {
-        out[k] += lighting.lights[l].color[k] * diffuse;
-        out[3 + k] += lighting.lights[l].color[k] * spec;
+        light[k] += lighting.lights[l].color[k] * diffuse;
+        shine[k] += lighting.lights[l].color[k] * spec;
       }
+    }
+    for (int k = 0; k < 3; ++k) {
+      const float albedo = mesh.colors ? mesh.colors[i * 3 + k] : mesh.uniform_color[k];
+      shaded[i][k] = albedo * light[k] + shine[k];
     }
   }
 
-  // The linear colour of a face at sample-grid point (px, py): albedo x irradiance + sheen,
-  // interpolated with perspective-correct barycentric weights.
+  // The linear colour of a face at sample-grid point (px, py): its vertices' colours interpolated
+  // with the screen's barycentric weights (affine: across a face a few pixels wide the camera's
+  // depth changes by well under a percent, so perspective correction changes nothing visible).
   const auto shade = [&](std::int32_t face, float px, float py) {
     const auto& f = faces[static_cast<std::size_t>(face)];
     const auto i0 = static_cast<std::size_t>(f[0]), i1 = static_cast<std::size_t>(f[1]), i2 = static_cast<std::size_t>(f[2]);
-    const ScreenVertex &a = sv[i0], &b = sv[i1], &c = sv[i2];
-    const auto [s0, s1] = edge_weights(a, b, c, inv_areas[static_cast<std::size_t>(face)], px, py);
-    const float q0 = s0 * a.inv_z, q1 = s1 * b.inv_z, q2 = (1.0f - s0 - s1) * c.inv_z;
-    const float inv_qs = 1.0f / (q0 + q1 + q2);
-    const float w0 = q0 * inv_qs, w1 = q1 * inv_qs, w2 = q2 * inv_qs;
-    const std::array<float, 6>&l0 = lit[i0], &l1 = lit[i1], &l2 = lit[i2];
-    Vec3f out;
-    for (int k = 0; k < 3; ++k) {
-      const float albedo = mesh.colors ? w0 * mesh.colors[i0 * 3 + k] + w1 * mesh.colors[i1 * 3 + k] + w2 * mesh.colors[i2 * 3 + k]
-                                       : mesh.uniform_color[k];
-      out[k] = albedo * (w0 * l0[k] + w1 * l1[k] + w2 * l2[k]) + (w0 * l0[3 + k] + w1 * l1[3 + k] + w2 * l2[3 + k]);
-    }
-    return out;
+    const auto [w0, w1] = edge_weights(sv[i0], sv[i1], sv[i2], inv_areas[static_cast<std::size_t>(face)], px, py);
+    const float w2 = 1.0f - w0 - w1;
+    const Vec3f &c0 = shaded[i0], &c1 = shaded[i1], &c2 = shaded[i2];
+    return Vec3f{w0 * c0[0] + w1 * c1[0] + w2 * c2[0], w0 * c0[1] + w1 * c1[1] + w2 * c2[1],
+                 w0 * c0[2] + w1 * c1[2] + w2 * c2[2]};
   };
 
   // Pass 2, shading and resolving the pixels over the drawn samples: a pixel whose samples all

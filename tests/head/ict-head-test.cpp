@@ -60,6 +60,38 @@ TEST(IctHead, HasArkitsFiftyTwoBlendshapesAndEveryPart) {
   EXPECT_LT(outer, 0.11f);
 }
 
+// The preview's lighter faces (head/preview-mesh.h) over the same vertices: under half the
+// triangles, every part still drawn, and the same open edges as the full mesh (the lips' and
+// eyelids' rims kept; no crack where two simplified groups meet, which would open new edges).
+TEST(IctHead, PreviewFacesAreUnderHalfAndKeepEveryOpenEdge) {
+  const auto& full = ict().faces();
+  const auto& lite = ict().preview_faces();
+  EXPECT_LT(lite.size(), full.size() / 2);
+  EXPECT_GT(lite.size(), full.size() / 4);
+  using Edge = std::pair<int, int>;
+  auto open_edges = [](const std::vector<std::array<int, 3>>& faces) {
+    std::map<Edge, int> uses;
+    for (const auto& f : faces) {
+      for (int k = 0; k < 3; ++k) ++uses[std::minmax(f[k], f[(k + 1) % 3])];
+    }
+    std::set<Edge> open;
+    for (const auto& [e, n] : uses) {
+      if (n == 1) open.insert(e);
+    }
+    return open;
+  };
+  const auto open_full = open_edges(full), open_lite = open_edges(lite);
+  EXPECT_GT(open_full.size(), 100u);
+  std::size_t lost = 0, gained = 0;
+  for (const auto& e : open_full) lost += !open_lite.count(e);
+  for (const auto& e : open_lite) gained += !open_full.count(e);
+  EXPECT_EQ(lost, 0u) << "open edges of the mesh the preview lost";
+  EXPECT_EQ(gained, 0u) << "cracks: open edges only the preview has";
+  std::map<HeadPart, int> count;
+  for (const auto& f : lite) ++count[ict_head_parts()[static_cast<std::size_t>(f[0])]];
+  for (std::size_t p = 0; p < kNumHeadParts; ++p) EXPECT_GT(count[static_cast<HeadPart>(p)], 100) << "part " << p;
+}
+
 TEST(IctHead, JawOpenOpensTheLipsAndTheNeckTurnsTheHeadRigidly) {
   const HeadPose rest;
   const auto closed = pose_vertices(rest);

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "think2sing/head/ict-head.h"
 #include "think2sing/render/head-gallery.h"
+#include "think2sing/render/preview-video.h"
 
 namespace t2s {
 namespace {
@@ -73,6 +75,51 @@ TEST(IctHeadRender, TeethAndTongueShowWhenTheJawOpensAndLookTheirPart) {
     red += p[0] > p[1] + 25 && p[0] > p[2] + 25;
   }
   EXPECT_GT(red, static_cast<int>(tongue_open.size()) * 9 / 10);
+}
+
+// The preview video draws the head's lighter faces (HeadModel::preview_faces): a frame of it looks
+// like the full mesh drawn the same way, at rest and with the mouth open and smiling.
+TEST(IctHeadRender, ThePreviewsLighterMeshLooksLikeTheFullOne) {
+  const auto head = make_ict_head();
+  ASSERT_LT(head->preview_faces().size(), head->faces().size());
+  const auto& names = head->expression_names();
+  for (const auto& weights : std::vector<std::vector<std::pair<std::string, float>>>{
+           {}, {{"jawOpen", 0.6f}, {"mouthSmileLeft", 0.5f}, {"mouthSmileRight", 0.5f}, {"browInnerUp", 0.6f}}}) {
+    std::vector<float> psi(head->num_expressions(), 0.0f);
+    for (const auto& [name, w] : weights) psi[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())] = w;
+    std::vector<float> v(head->num_vertices() * 3);
+    head->vertices(HeadPose{}, psi.data(), psi.size(), nullptr, 0, v.data());
+    auto draw = [&](const std::vector<std::array<int, 3>>& faces) {
+      Rasterizer r(512, 512, 2);
+      r.clear(kBackdropTop, kBackdropBottom);
+      MeshView mesh;
+      mesh.positions = v.data();
+      mesh.num_vertices = head->num_vertices();
+      mesh.faces = &faces;
+      mesh.colors = head->vertex_colors().data();
+      mesh.cull_back_faces = true;
+      r.draw(mesh, gallery_camera(GalleryView::kFront), Lighting::studio());
+      return r.resolve();
+    };
+    const RgbImage full = draw(head->faces()), lite = draw(head->preview_faces());
+    Rasterizer empty(512, 512, 2);
+    empty.clear(kBackdropTop, kBackdropBottom);
+    const RgbImage backdrop = empty.resolve();
+    // over the pixels the head covers in either frame
+    double se = 0.0;
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < full.pixels.size(); p += 3) {
+      if (std::equal(full.pixels.begin() + p, full.pixels.begin() + p + 3, backdrop.pixels.begin() + p) &&
+          std::equal(lite.pixels.begin() + p, lite.pixels.begin() + p + 3, backdrop.pixels.begin() + p)) {
+        continue;
+      }
+      ++n;
+      for (std::size_t k = p; k < p + 3; ++k) se += std::pow(double(full.pixels[k]) - double(lite.pixels[k]), 2);
+    }
+    ASSERT_GT(n, 50000u) << "the head fills a good part of the frame";
+    const double psnr = 10.0 * std::log10(255.0 * 255.0 / (se / (3.0 * static_cast<double>(n))));
+    EXPECT_GT(psnr, 37.0) << weights.size() << " weights";
+  }
 }
 
 }  // namespace

@@ -66,6 +66,9 @@ class HeadModel {
   // ARKit names for the built-in head; empty when the basis is not semantic (FLAME).
   virtual const std::vector<std::string>& expression_names() const = 0;
   virtual const std::vector<std::array<int, 3>>& faces() const = 0;
+  // The faces the preview video draws: a lighter list over the same vertices for a dense scan (so
+  // every expression and pose drives it unchanged), faces() for the others.
+  virtual const std::vector<std::array<int, 3>>& preview_faces() const { return faces(); }
   // Neutral mesh (zero shape, expression and pose): [V * 3], metres.
   virtual const std::vector<float>& template_vertices() const = 0;
   virtual const std::vector<int>& region(HeadRegion r) const = 0;

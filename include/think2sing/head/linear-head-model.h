@@ -41,6 +41,7 @@ struct LinearHeadModelData {
   LandmarkEmbedding landmarks;
   std::vector<std::string> expression_names;    // E names, or empty
   std::vector<float> vertex_colors;             // [V, 3] linear RGB albedo in [0, 1], or empty
+  std::vector<std::array<int, 3>> preview_faces;  // [F', 3] over the same vertices, or empty (= faces)
 };
 
 class LinearHeadModel final : public HeadModel {
@@ -55,6 +56,9 @@ class LinearHeadModel final : public HeadModel {
   std::size_t num_shape() const override { return data_.num_shape; }
   const std::vector<std::string>& expression_names() const override { return data_.expression_names; }
   const std::vector<std::array<int, 3>>& faces() const override { return data_.faces; }
+  const std::vector<std::array<int, 3>>& preview_faces() const override {
+    return data_.preview_faces.empty() ? data_.faces : data_.preview_faces;
+  }
   const std::vector<float>& template_vertices() const override { return data_.v_template; }
   const std::vector<int>& region(HeadRegion r) const override { return data_.regions[static_cast<std::size_t>(r)]; }
   const LandmarkEmbedding& landmark_embedding() const override { return data_.landmarks; }

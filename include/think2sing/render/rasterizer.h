@@ -1,7 +1,7 @@
 #pragma once
 // A small CPU rasterizer for previews: z-buffered triangles lit under a studio key/fill/rim light
-// plus ambient (Lambert + Blinn-Phong at the vertices, the light and the albedo interpolated
-// perspective-correctly across each face), perspective or orthographic camera, supersampled for
+// plus ambient (Lambert + Blinn-Phong at the vertices: each vertex's colour, albedo x light +
+// sheen, interpolated across the face), perspective or orthographic camera, supersampled for
 // anti-aliasing. Shading is deferred: a visibility pass finds each sample's nearest face, then
 // only visible samples are coloured, and a pixel whose samples all see one face is coloured once,
 // at its centre (multisampling: edges are anti-aliased, interiors cost one shading per pixel).
