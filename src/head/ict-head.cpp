@@ -428,6 +428,10 @@ HeadFile read_head_file(const std::filesystem::path& path) {
   make_regions(d, out.parts, lm);
   make_colors(d, out.parts, lm);
   make_preview_faces(d, out.parts);
+  for (std::size_t i = 0; i < v; ++i) {
+    const HeadPart p = out.parts[i];
+    if (p == HeadPart::kMouthSocket || p == HeadPart::kGumsTongue || p == HeadPart::kTeeth) d.mouth_inside.push_back(static_cast<int>(i));
+  }
   return out;
 }
 

@@ -54,6 +54,7 @@ LinearHeadModel::LinearHeadModel(LinearHeadModelData data) : data_(std::move(dat
   for (const auto& f : d.preview_faces) {
     for (int i : f) require(i >= 0 && static_cast<std::size_t>(i) < v, id, "preview face index out of range");
   }
+  for (int i : d.mouth_inside) require(i >= 0 && static_cast<std::size_t>(i) < v, id, "mouth_inside vertex out of range");
   for (const auto& r : d.regions) {
     for (int i : r) require(i >= 0 && static_cast<std::size_t>(i) < v, id, "region vertex out of range");
   }

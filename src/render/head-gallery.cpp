@@ -5,6 +5,7 @@
 
 #include "think2sing/core/error.h"
 #include "think2sing/head/arkit-weights.h"
+#include "think2sing/render/mouth-light.h"
 #include "think2sing/render/rasterizer.h"
 
 namespace t2s {
@@ -76,13 +77,15 @@ RgbImage render_head(const HeadModel& head, const std::vector<float>& colors, co
   std::vector<float> verts(head.num_vertices() * 3);
   head.vertices(pose.pose, psi.data(), psi.size(), nullptr, 0, verts.data());
 
+  std::vector<float> shaded;
+  if (!colors.empty()) shade_mouth_inside(head, verts.data(), colors.data(), shaded);
   Rasterizer r(size, size, 3);
   r.clear(kBackdropTop, kBackdropBottom);
   MeshView mesh;
   mesh.positions = verts.data();
   mesh.num_vertices = head.num_vertices();
   mesh.faces = &head.faces();
-  mesh.colors = colors.empty() ? nullptr : colors.data();
+  mesh.colors = shaded.empty() ? nullptr : shaded.data();
   r.draw(mesh, gallery_camera(view), Lighting::studio());
   return r.resolve();
 }

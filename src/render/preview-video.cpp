@@ -16,6 +16,7 @@
 #include "think2sing/head/linear-head-model.h"
 #include "think2sing/render/caption-font.h"
 #include "think2sing/render/head-gallery.h"
+#include "think2sing/render/mouth-light.h"
 #include "think2sing/render/video-encoder.h"
 
 namespace t2s {
@@ -137,7 +138,8 @@ void PreviewFrameRenderer::draw_head(const MotionSequence& motion, double time, 
   mesh.positions = vertices_.data();
   mesh.num_vertices = head_.num_vertices();
   mesh.faces = &head_.preview_faces();
-  mesh.colors = colors_;
+  if (colors_) shade_mouth_inside(head_, vertices_.data(), colors_, shaded_colors_);
+  mesh.colors = colors_ ? shaded_colors_.data() : nullptr;
   mesh.cull_back_faces = true;
   rasterizer_.draw(mesh, camera_, lighting_);
   rasterizer_.resolve_into(frame, panel_x, 0);

@@ -6,6 +6,7 @@
 
 #include "think2sing/head/ict-head.h"
 #include "think2sing/render/head-gallery.h"
+#include "think2sing/render/mouth-light.h"
 #include "think2sing/render/preview-video.h"
 
 namespace t2s {
@@ -75,6 +76,36 @@ TEST(IctHeadRender, TeethAndTongueShowWhenTheJawOpensAndLookTheirPart) {
     red += p[0] > p[1] + 25 && p[0] > p[2] + 25;
   }
   EXPECT_GT(red, static_cast<int>(tongue_open.size()) * 9 / 10);
+}
+
+// The inside of the mouth is lit by how far the lips open (render/mouth-light.h): the teeth seen
+// through an /u/'s small opening sit in shade, through an /a/ they are lit (before, the /u/ showed
+// them as bright as the /a/).
+TEST(IctHeadRender, TeethInASmallOpeningSitInTheMouthsShade) {
+  const auto head = make_ict_head();
+  const auto poses = gallery_poses(*head);
+  auto named = [&](const std::string& name) {
+    return *std::find_if(poses.begin(), poses.end(), [&](const GalleryPose& p) { return p.name == name; });
+  };
+  auto mean_teeth_luma = [&](const GalleryPose& p) {
+    const RgbImage shaded = render_head(*head, head->vertex_colors(), p, GalleryView::kFront, 512);
+    const auto teeth = marked_pixels(render_head(*head, marker_colors(HeadPart::kTeeth), p, GalleryView::kFront, 512));
+    double sum = 0.0;
+    for (const auto& [x, y] : teeth) {
+      const std::uint8_t* px = shaded.at(x, y);
+      sum += 0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2];
+    }
+    EXPECT_GT(teeth.size(), 30u) << p.name << ": teeth show";
+    return teeth.empty() ? 0.0 : sum / static_cast<double>(teeth.size());
+  };
+  const double u = mean_teeth_luma(named("u")), a = mean_teeth_luma(named("a"));
+  EXPECT_GT(a, 120.0) << "lit through an /a/";
+  EXPECT_LT(u, 0.7 * a) << "in shade through an /u/";
+
+  // the light itself: the floor with the lips together, 1 wide open, rising in between
+  EXPECT_FLOAT_EQ(mouth_light(0.0f), kMouthShadeFloor);
+  EXPECT_FLOAT_EQ(mouth_light(12e-4f), 1.0f);
+  for (float area = 0.0f; area < 12e-4f; area += 1e-4f) EXPECT_LE(mouth_light(area), mouth_light(area + 1e-4f));
 }
 
 // The preview video draws the head's lighter faces (HeadModel::preview_faces): a frame of it looks

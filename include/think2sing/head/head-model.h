@@ -69,6 +69,12 @@ class HeadModel {
   // The faces the preview video draws: a lighter list over the same vertices for a dense scan (so
   // every expression and pose drives it unchanged), faces() for the others.
   virtual const std::vector<std::array<int, 3>>& preview_faces() const { return faces(); }
+  // The vertices inside the mouth (teeth, gums, tongue, its socket), which the renderer shades by
+  // how far the lips open (render/mouth-light.h); empty for a head without them.
+  virtual const std::vector<int>& mouth_inside() const {
+    static const std::vector<int> none;
+    return none;
+  }
   // Neutral mesh (zero shape, expression and pose): [V * 3], metres.
   virtual const std::vector<float>& template_vertices() const = 0;
   virtual const std::vector<int>& region(HeadRegion r) const = 0;

@@ -42,6 +42,7 @@ struct LinearHeadModelData {
   std::vector<std::string> expression_names;    // E names, or empty
   std::vector<float> vertex_colors;             // [V, 3] linear RGB albedo in [0, 1], or empty
   std::vector<std::array<int, 3>> preview_faces;  // [F', 3] over the same vertices, or empty (= faces)
+  std::vector<int> mouth_inside;                // vertices inside the mouth, or empty
 };
 
 class LinearHeadModel final : public HeadModel {
@@ -59,6 +60,7 @@ class LinearHeadModel final : public HeadModel {
   const std::vector<std::array<int, 3>>& preview_faces() const override {
     return data_.preview_faces.empty() ? data_.faces : data_.preview_faces;
   }
+  const std::vector<int>& mouth_inside() const override { return data_.mouth_inside; }
   const std::vector<float>& template_vertices() const override { return data_.v_template; }
   const std::vector<int>& region(HeadRegion r) const override { return data_.regions[static_cast<std::size_t>(r)]; }
   const LandmarkEmbedding& landmark_embedding() const override { return data_.landmarks; }

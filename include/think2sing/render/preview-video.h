@@ -85,7 +85,7 @@ class PreviewFrameRenderer {
   Camera camera_;
   Lighting lighting_;
   HeadPose pose_;
-  std::vector<float> expression_, vertices_;
+  std::vector<float> expression_, vertices_, shaded_colors_;
 };
 
 }  // namespace t2s
