@@ -13,7 +13,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 models="$root/models"
 songs="${SONGS:-330}"
 seeds="${SEEDS:-0 1 2 3 4}"
-sweep="${SWEEP:-1 1.5 2 3 4}"
+sweep="${SWEEP-1 1.5 2 3 4}"  # SWEEP="" leaves the guidance sweep out
 clips="${CLIPS:-30}"  # held-out songs evaluated (of 47); 30 keeps the whole run near 30 min here
 
 start=$(date +%s)
