@@ -11,7 +11,9 @@
 // motion made for t2s-head-v1 onto it); the head and neck rotate rigidly about t2s-head-v1's neck
 // joint, blended into the root over the neck; the eyeballs follow the eye joints; per-vertex
 // albedo by part (skin, lips, mouth socket, gums and tongue, teeth, sclera, iris, pupil, lashes),
-// the mouth's inside darkening with depth.
+// the mouth's inside darkening with depth (and named, for the renderer's light through the lips:
+// HeadModel::mouth_inside()); a lighter face list for the preview video (preview_faces(), 41 % of
+// the faces: head/preview-mesh.h).
 #include <filesystem>
 #include <memory>
 #include <string_view>
