@@ -247,6 +247,10 @@ double eyebrow_weight(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3
   return band * smoothstep(inner - 0.004, inner + 0.002, ax) * (1.0 - smoothstep(outer - 0.004, outer + 0.003, ax));
 }
 
+// The parts inside the mouth: darkened with depth (make_colors) and lit through the lips' opening
+// by the renderer (HeadModel::mouth_inside()).
+bool inside_mouth(HeadPart p) { return p == HeadPart::kMouthSocket || p == HeadPart::kGumsTongue || p == HeadPart::kTeeth; }
+
 void make_colors(LinearHeadModelData& d, const std::vector<HeadPart>& parts, const std::vector<std::size_t>& lm) {
   constexpr float kBrowHair[3] = {0.075f, 0.05f, 0.038f};
   std::vector<Eigen::Vector3d> brow_line;  // landmarks 22-26: the left brow, medial to lateral
@@ -255,14 +259,14 @@ void make_colors(LinearHeadModelData& d, const std::vector<HeadPart>& parts, con
   // occlusion a rasterizer without shadows cannot give).
   double front = -1e9;
   for (std::size_t i = 0; i < d.num_vertices; ++i) {
-    if (parts[i] != HeadPart::kMouthSocket && parts[i] != HeadPart::kGumsTongue && parts[i] != HeadPart::kTeeth) continue;
+    if (!inside_mouth(parts[i])) continue;
     front = std::max(front, double(d.v_template[i * 3 + 2]));
   }
   d.vertex_colors.resize(d.num_vertices * 3);
   for (std::size_t i = 0; i < d.num_vertices; ++i) {
     const HeadPart p = parts[i];
     double shade = 1.0;
-    if (p == HeadPart::kMouthSocket || p == HeadPart::kGumsTongue || p == HeadPart::kTeeth) {
+    if (inside_mouth(p)) {
       const double floor = p == HeadPart::kTeeth ? 0.5 : 0.15;  // enamel stays light
       shade = floor + (1.0 - floor) * smoothstep(front - 0.04, front, d.v_template[i * 3 + 2]);
     }
@@ -429,8 +433,7 @@ HeadFile read_head_file(const std::filesystem::path& path) {
   make_colors(d, out.parts, lm);
   make_preview_faces(d, out.parts);
   for (std::size_t i = 0; i < v; ++i) {
-    const HeadPart p = out.parts[i];
-    if (p == HeadPart::kMouthSocket || p == HeadPart::kGumsTongue || p == HeadPart::kTeeth) d.mouth_inside.push_back(static_cast<int>(i));
+    if (inside_mouth(out.parts[i])) d.mouth_inside.push_back(static_cast<int>(i));
   }
   return out;
 }

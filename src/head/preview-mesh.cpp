@@ -27,17 +27,15 @@ std::vector<std::array<int, 3>> simplify_for_preview(const LinearHeadModelData& 
       for (int i : d.faces[f]) indices.push_back(static_cast<unsigned>(i));
     }
     if (indices.empty()) continue;
-    std::vector<unsigned> kept(indices.size());
-    std::size_t n = indices.size();
     if (keep[g] < 1.0f) {
+      std::vector<unsigned> kept(indices.size());  // meshoptimizer may use every slot on the way
       const auto target = static_cast<std::size_t>(std::ceil(keep[g] * static_cast<float>(indices.size() / 3))) * 3;
-      n = meshopt_simplify(kept.data(), indices.data(), indices.size(), d.v_template.data(), d.num_vertices,
-                           3 * sizeof(float), target, max_error_m / extent, meshopt_SimplifyLockBorder, nullptr);
-    } else {
-      kept = indices;
+      kept.resize(meshopt_simplify(kept.data(), indices.data(), indices.size(), d.v_template.data(), d.num_vertices,
+                                   3 * sizeof(float), target, max_error_m / extent, meshopt_SimplifyLockBorder, nullptr));
+      indices = std::move(kept);
     }
-    for (std::size_t k = 0; k + 2 < n; k += 3) {
-      out.push_back({static_cast<int>(kept[k]), static_cast<int>(kept[k + 1]), static_cast<int>(kept[k + 2])});
+    for (std::size_t k = 0; k + 2 < indices.size(); k += 3) {
+      out.push_back({static_cast<int>(indices[k]), static_cast<int>(indices[k + 1]), static_cast<int>(indices[k + 2])});
     }
   }
   return out;

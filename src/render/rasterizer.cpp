@@ -272,8 +272,9 @@ __attribute__((target_clones("default", "arch=x86-64-v3"))) void Rasterizer::dra
   // The colour at each vertex of the faces drawn: albedo x light (Lambert + Blinn-Phong per light,
   // two-sided: a normal turned away from the camera is flipped, so inner surfaces such as the
   // mouth's are lit) + sheen. A sample interpolates the vertices' colours; at the head's vertex
-  // density (a few pixels apart) this matches lighting every sample (41-45 dB PSNR against it on
-  // the head gallery).
+  // density (a few pixels apart) this matches lighting every sample (interpolated light and albedo
+  // were 41-45 dB PSNR from it on the head gallery; interpolating their product instead moved the
+  // ICT preview's frames by 47-53 dB).
   std::vector<Vec3f> light_dirs, halfway;
   for (const auto& l : lighting.lights) {
     light_dirs.push_back(normalized(l.direction));
